@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(bondlaw VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only 3D bonded contact law (Shen, Jiang & Thornton 2016) for DEM codes")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(BONDLAW_IS_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(BONDLAW_IS_TOP_LEVEL ON)
+endif()
+
+option(BONDLAW_BUILD_TESTS "Build the doctest unit tests" ${BONDLAW_IS_TOP_LEVEL})
+option(BONDLAW_BUILD_BENCHMARKS "Build the Google Benchmark executable bondlaw_bench" ${BONDLAW_IS_TOP_LEVEL})
+option(BONDLAW_BUILD_EXAMPLES "Build the examples" ${BONDLAW_IS_TOP_LEVEL})
+option(BONDLAW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(BONDLAW_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(bondlaw INTERFACE)
+add_library(bondlaw::bondlaw ALIAS bondlaw)
+target_compile_features(bondlaw INTERFACE cxx_std_20)
+target_include_directories(bondlaw INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(bondlaw INTERFACE Eigen3::Eigen)
+
+# Flags for the project's own programs (never exported to consumers).
+add_library(bondlaw_project_flags INTERFACE)
+target_compile_options(bondlaw_project_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
+if(BONDLAW_SANITIZE)
+  target_compile_options(bondlaw_project_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  target_link_options(bondlaw_project_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS bondlaw EXPORT bondlawTargets)
+install(EXPORT bondlawTargets NAMESPACE bondlaw:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
+configure_package_config_file(cmake/bondlawConfig.cmake.in ${PROJECT_BINARY_DIR}/bondlawConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/bondlawConfigVersion.cmake COMPATIBILITY SameMinorVersion
+                                 ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/bondlawConfig.cmake ${PROJECT_BINARY_DIR}/bondlawConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
+
+if(BONDLAW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BONDLAW_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(BONDLAW_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

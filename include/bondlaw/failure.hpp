@@ -1,0 +1,124 @@
+// Bond failure, Eq. 13 with the basic compression and tension modes (Section 2.4).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "config.hpp"
+#include "strength.hpp"
+
+namespace bondlaw {
+
+enum class FailureMode : std::uint8_t { intact = 0, compression = 1, tension = 2, coupled = 3 };
+
+inline const char* to_string(FailureMode mode) noexcept {
+  switch (mode) {
+    case FailureMode::intact: return "intact";
+    case FailureMode::compression: return "compression";
+    case FailureMode::tension: return "tension";
+    case FailureMode::coupled: return "coupled";
+  }
+  return "unknown";
+}
+
+// What Figs. 23-25 plot at breakage. fs2, fr2, ft2 are (|Fs,b|/Rs)^2,
+// (|Mr,b|/Rr)^2, (|Mt,b|/Rt)^2 at the bond's fn; they are only evaluated for
+// fn strictly inside (0, 1) and are 0 for the compression and tension modes.
+template <class T>
+struct FailureDiagnostics {
+  FailureMode mode = FailureMode::intact;
+  T fn{}, fs2{}, fr2{}, ft2{};
+
+  BONDLAW_HOST_DEVICE constexpr bool intact() const noexcept { return mode == FailureMode::intact; }
+};
+
+// Per-bond strength constants (Eqs. 9-11), with the reciprocals the check needs.
+template <class T>
+struct BondStrength {
+  T Rnc{};               // Eq. 9a [N]
+  T Rnt{};               // Eq. 9b [N]
+  T inv_normal_range{};  // 1 / (Rnc + Rnt)
+  T inv_moment_range{};  // 1 / ((Rnc + Rnt) Db/2)
+};
+
+// Eqs. 9-10 for a bond of diameter Db with ratios m, n.
+template <class T>
+BONDLAW_HOST_DEVICE inline BondStrength<T> bond_strength(T m, T n, T Db, T sigma_c, T sigma_t,
+                                                         const typename FailureFit<T>::Values& fit) noexcept {
+  const T chi_c = compression_geometry_factor(m, n, fit.C1, fit.C2, fit.C3);
+  const T Rnc = compressive_bond_strength(chi_c, sigma_c, Db);
+  const T Rnt = tensile_bond_strength(tension_geometry_factor<T>(), sigma_t, Db);
+  const T range = Rnc + Rnt;
+  return {Rnc, Rnt, T(1) / range, T(2) / (range * Db)};
+}
+
+namespace detail {
+// Each ratio is capped so that their sum stays finite when an envelope is ~0.
+template <class T>
+BONDLAW_HOST_DEVICE inline T capped_ratio_squared(T load_squared, T inv_range_squared, T S) noexcept {
+  constexpr T cap = std::numeric_limits<T>::max() / T(8);
+  const T denom = S * S;
+  const T scaled = load_squared * inv_range_squared;
+  if (!(scaled > T(0))) return T(0);  // no load never fails, even where S = 0
+  return scaled < cap * denom ? scaled / denom : cap;
+}
+}  // namespace detail
+
+// Eq. 13, exact: evaluates Eq. 12 for all three directions with one pair of
+// logarithms. Inputs are the loads the bond carries: Fn_b (compression
+// positive) and the squared magnitudes of Fs,b, Mr,b and Mt,b.
+template <class T>
+BONDLAW_HOST_DEVICE inline FailureDiagnostics<T> evaluate_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
+                                                                  T Fn_b, T Fs_squared, T Mr_squared,
+                                                                  T Mt_squared) noexcept {
+  FailureDiagnostics<T> out;
+  out.fn = (Fn_b + s.Rnt) * s.inv_normal_range;
+  if (out.fn >= T(1)) {
+    out.mode = FailureMode::compression;
+    return out;
+  }
+  if (out.fn <= T(0)) {
+    out.mode = FailureMode::tension;
+    return out;
+  }
+  const auto& v = fit.values();
+  const T log_fn = std::log(out.fn);
+  const T log_log = std::log(-log_fn);  // -inf at fn = 1 - 0 is harmless: exp(k3 * -inf) = 0
+  const auto S = [&](const EnvelopeFit<T>& e) { return out.fn * (e.k1 + e.k2 * std::exp(e.k3 * log_log)); };
+  const T nr2 = s.inv_normal_range * s.inv_normal_range;
+  const T mr2 = s.inv_moment_range * s.inv_moment_range;
+  out.fs2 = detail::capped_ratio_squared(Fs_squared, nr2, S(v.shear));
+  out.fr2 = detail::capped_ratio_squared(Mr_squared, mr2, S(v.rolling));
+  out.ft2 = detail::capped_ratio_squared(Mt_squared, mr2, S(v.twisting));
+  out.mode = out.fs2 + out.fr2 + out.ft2 >= T(1) ? FailureMode::coupled : FailureMode::intact;
+  return out;
+}
+
+// Eq. 13, fast: the same decision, but a bond that the tabulated lower bounds
+// of Eq. 12 already prove intact returns without any transcendental call.
+// The result differs from evaluate_failure() only in fs2, fr2, ft2 of an
+// intact bond (left 0 here).
+template <class T>
+BONDLAW_HOST_DEVICE inline FailureDiagnostics<T> check_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
+                                                               T Fn_b, T Fs_squared, T Mr_squared,
+                                                               T Mt_squared) noexcept {
+  const T fn = (Fn_b + s.Rnt) * s.inv_normal_range;
+  if (fn > T(0) && fn < T(1)) {
+    const int bin = FailureFit<T>::bin_of(fn);
+    const T nr2 = s.inv_normal_range * s.inv_normal_range;
+    const T mr2 = s.inv_moment_range * s.inv_moment_range;
+    const T upper = Fs_squared * nr2 * fit.inverse_squared_lower_bounds(0)[bin] +
+                    Mr_squared * mr2 * fit.inverse_squared_lower_bounds(1)[bin] +
+                    Mt_squared * mr2 * fit.inverse_squared_lower_bounds(2)[bin];
+    if (upper < T(1)) {  // false for NaN from 0 * inf: falls through to the exact check
+      FailureDiagnostics<T> out;
+      out.fn = fn;
+      return out;
+    }
+  }
+  return evaluate_failure(fit, s, Fn_b, Fs_squared, Mr_squared, Mt_squared);
+}
+
+}  // namespace bondlaw

@@ -1,0 +1,151 @@
+// Bond strength, Eqs. 9-12 (Section 2.4), and the fit that parametrizes it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "config.hpp"
+#include "parameters.hpp"
+
+namespace bondlaw {
+
+// Eq. 10a: geometry factor of the compressive strength, chi_c = C1 exp(C2 m) n^C3.
+// The extracted text may have lost minus signs in the exponents; C2, C3 keep
+// the printed (positive) defaults and accept either sign.
+template <class T>
+BONDLAW_HOST_DEVICE inline T compression_geometry_factor(T m, T n, T C1, T C2, T C3) noexcept {
+  return C1 * std::exp(C2 * m + C3 * std::log(n));
+}
+
+// Eq. 10b: chi_t = 1.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T tension_geometry_factor() noexcept { return T(1); }
+
+// Eq. 9a: Rnc = chi_c sigma_c pi (Db/2)^2.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T compressive_bond_strength(T chi_c, T sigma_c, T Db) noexcept {
+  return chi_c * sigma_c * std::numbers::pi_v<T> * (Db / T(2)) * (Db / T(2));
+}
+
+// Eq. 9b: Rnt = chi_t sigma_t pi (Db/2)^2.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T tensile_bond_strength(T chi_t, T sigma_t, T Db) noexcept {
+  return chi_t * sigma_t * std::numbers::pi_v<T> * (Db / T(2)) * (Db / T(2));
+}
+
+// Dimensionless normal force (after Eq. 12): fn = (Fn,b + Rnt)/(Rnc + Rnt);
+// 0 at the tension limit, 1 at the compression limit.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T normalized_normal_force(T Fn_b, T Rnc, T Rnt) noexcept {
+  return (Fn_b + Rnt) / (Rnc + Rnt);
+}
+
+// Eq. 12: S = k1 fn + k2 fn [ln(1/fn)]^k3, for 0 <= fn <= 1 (clamped).
+// ln(1/fn) is evaluated as -ln(fn): 1/fn would round away 1 - fn near fn = 1.
+// S(0) = 0 without the 0 * inf of the naive form.
+template <class T>
+BONDLAW_HOST_DEVICE inline T strength_factor(T fn, T k1, T k2, T k3) noexcept {
+  const T f = std::min(std::max(fn, T(0)), T(1));
+  if (!(f > T(0))) return T(0);
+  return f * (k1 + k2 * std::pow(-std::log(f), k3));
+}
+
+// Eq. 11a: Rs = Ss (Rnc + Rnt).
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T shear_bond_strength(T Ss, T Rnc, T Rnt) noexcept { return Ss * (Rnc + Rnt); }
+
+// Eq. 11b: Rr = Sr (Rnc + Rnt) Db/2.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T rolling_bond_strength(T Sr, T Rnc, T Rnt, T Db) noexcept {
+  return Sr * (Rnc + Rnt) * Db / T(2);
+}
+
+// Eq. 11c: Rt = St (Rnc + Rnt) Db/2.
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T twisting_bond_strength(T St, T Rnc, T Rnt, T Db) noexcept {
+  return St * (Rnc + Rnt) * Db / T(2);
+}
+
+// One strength envelope of Eq. 12.
+template <class T>
+struct EnvelopeFit {
+  T k1{}, k2{}, k3{};
+
+  BONDLAW_HOST_DEVICE T operator()(T fn) const noexcept { return strength_factor(fn, k1, k2, k3); }
+};
+
+// The 12 fitting parameters of Eqs. 10 and 12, validated when built.
+//
+// Built once, it also tabulates a lower bound of each envelope on
+// `bins` equal intervals of fn. The failure check uses it to prove a bond
+// intact without the logarithms and powers of Eq. 12 (failure.hpp).
+template <class T>
+class FailureFit {
+ public:
+  static constexpr int bins = 64;
+
+  struct Values {
+    T C1 = T(1.444), C2 = T(0.702), C3 = T(0.168);  // Eq. 10a (printed signs)
+    EnvelopeFit<T> shear{T(0.055), T(0.439), T(0.696)};
+    EnvelopeFit<T> rolling{T(0), T(0.324), T(0.757)};
+    EnvelopeFit<T> twisting{T(0.031), T(0.327), T(0.692)};
+  };
+
+  explicit FailureFit(const Values& v = Values{}) : values_(v) {
+    detail::require_positive("fit.C1", v.C1);
+    detail::require_finite("fit.C2", v.C2);
+    detail::require_finite("fit.C3", v.C3);
+    check_envelope("fit.shear (ms)", v.shear);
+    check_envelope("fit.rolling (mr)", v.rolling);
+    check_envelope("fit.twisting (mt)", v.twisting);
+    tabulate(v.shear, inv_sq_lower_[0]);
+    tabulate(v.rolling, inv_sq_lower_[1]);
+    tabulate(v.twisting, inv_sq_lower_[2]);
+  }
+
+  const Values& values() const noexcept { return values_; }
+  const Values* operator->() const noexcept { return &values_; }
+
+  // 1 / (lower bound of S on bin)^2 for direction 0 = shear, 1 = rolling,
+  // 2 = twisting; +inf where the bound is 0 (the envelope touches 0 there).
+  BONDLAW_HOST_DEVICE const T* inverse_squared_lower_bounds(int direction) const noexcept {
+    return inv_sq_lower_[direction].data();
+  }
+
+  BONDLAW_HOST_DEVICE static int bin_of(T fn) noexcept {
+    return std::min(static_cast<int>(fn * T(bins)), bins - 1);
+  }
+
+ private:
+  static void check_envelope(const char* name, const EnvelopeFit<T>& e) {
+    const std::string n(name);
+    detail::require_non_negative((n + ".k1").c_str(), e.k1);
+    detail::require_non_negative((n + ".k2").c_str(), e.k2);
+    detail::require(std::isfinite(e.k3) && e.k3 > T(0) && e.k3 <= T(16), (n + ".k3").c_str(), e.k3, "(0, 16]");
+    detail::require(e.k1 + e.k2 > T(0), (n + ".k1 + k2").c_str(), e.k1 + e.k2, "(0, inf)");
+  }
+
+  // The minimum of S over each bin, from its ends and 31 interior samples,
+  // lowered by 0.1 %: Eq. 12 has at most one interior minimum per bin and is
+  // smooth there, so this stays below the true minimum.
+  static void tabulate(const EnvelopeFit<T>& e, std::array<T, bins>& out) {
+    constexpr int samples = 32;
+    for (int b = 0; b < bins; ++b) {
+      T lowest = std::numeric_limits<T>::infinity();
+      for (int s = 0; s <= samples; ++s) {
+        const T fn = (T(b) + T(s) / T(samples)) / T(bins);
+        lowest = std::min(lowest, e(fn));
+      }
+      lowest *= T(0.999);
+      out[b] = lowest > T(0) ? T(1) / (lowest * lowest) : std::numeric_limits<T>::infinity();
+    }
+  }
+
+  Values values_;
+  std::array<std::array<T, bins>, 3> inv_sq_lower_{};
+};
+
+}  // namespace bondlaw

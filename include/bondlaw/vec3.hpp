@@ -1,0 +1,55 @@
+// A plain 3-vector: trivially copyable and standard layout, so contact state
+// built from it can live in a host code's own arrays (and in device memory).
+// Eigen interop is in <bondlaw/eigen.hpp>.
+#pragma once
+
+#include <cmath>
+
+#include "config.hpp"
+
+namespace bondlaw {
+
+template <class T>
+struct Vec3 {
+  T x{}, y{}, z{};
+
+  BONDLAW_HOST_DEVICE constexpr Vec3& operator+=(const Vec3& o) noexcept {
+    x += o.x; y += o.y; z += o.z;
+    return *this;
+  }
+  BONDLAW_HOST_DEVICE constexpr Vec3& operator-=(const Vec3& o) noexcept {
+    x -= o.x; y -= o.y; z -= o.z;
+    return *this;
+  }
+  BONDLAW_HOST_DEVICE constexpr Vec3& operator*=(T s) noexcept {
+    x *= s; y *= s; z *= s;
+    return *this;
+  }
+  friend constexpr bool operator==(const Vec3&, const Vec3&) = default;
+};
+
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> operator+(Vec3<T> a, const Vec3<T>& b) noexcept { return a += b; }
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> operator-(Vec3<T> a, const Vec3<T>& b) noexcept { return a -= b; }
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> operator-(const Vec3<T>& a) noexcept { return {-a.x, -a.y, -a.z}; }
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> operator*(T s, Vec3<T> a) noexcept { return a *= s; }
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> operator*(Vec3<T> a, T s) noexcept { return a *= s; }
+
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) noexcept {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+BONDLAW_HOST_DEVICE constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) noexcept {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T squared_norm(const Vec3<T>& a) noexcept { return dot(a, a); }
+template <class T>
+BONDLAW_HOST_DEVICE inline T norm(const Vec3<T>& a) noexcept { return std::sqrt(dot(a, a)); }
+
+}  // namespace bondlaw

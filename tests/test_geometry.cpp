@@ -1,0 +1,79 @@
+// Geometry, bond construction (Table 2 constants) and the Eq. 16 distribution.
+#include <doctest/doctest.h>
+
+#include <bondlaw/bondlaw.hpp>
+#include <cmath>
+#include <random>
+
+#include "test_support.hpp"
+
+TEST_CASE_TEMPLATE("harmonic mean radius, Ds, m, n and Eq. 15 by hand", T, float, double) {
+  CHECK(bondlaw::harmonic_mean_radius(T(1), T(1)) == T(1));
+  CHECK(bondlaw::harmonic_mean_radius(T(1), T(3)) == doctest::Approx(1.5).epsilon(2 * test::eps<T>));
+  CHECK(bondlaw::bond_particle_diameter(T(1.5)) == T(3));
+  CHECK(bondlaw::bond_diameter(T(0.29), T(2e-4)) == doctest::Approx(5.8e-5).epsilon(2 * test::eps<T>));
+  CHECK(bondlaw::slenderness_ratio(T(1), T(4)) == T(0.25));
+  CHECK(bondlaw::size_ratio(T(2), T(0.5)) == T(4));
+  // Eq. 1 at r = 0 is Hb; at r = Ds/2 it is Hb + Ds.
+  CHECK(bondlaw::bond_thickness(T(0), T(0.1), T(2)) == doctest::Approx(0.1).epsilon(2 * test::eps<T>));
+  CHECK(bondlaw::bond_thickness(T(1), T(0.1), T(2)) == doctest::Approx(2.1).epsilon(2 * test::eps<T>));
+}
+
+TEST_CASE_TEMPLATE("make_bond_properties evaluates Eqs. 3-10 with the regularization", T, float, double) {
+  const bondlaw::BondMaterial<T> mat;
+  const bondlaw::FailureFit<T> fit;
+  const T R = T(1e-4), Db = T(0.29) * T(2e-4);
+  const auto parallel = bondlaw::make_bond_properties(R, R, Db, T(0), mat, fit);
+  CHECK(parallel.type == bondlaw::BondType::parallel);
+  CHECK(parallel.m == T(0));
+  const T n = T(2e-4) / Db;
+  CHECK(parallel.n == doctest::Approx(static_cast<double>(n)).epsilon(2 * test::eps<T>));
+  const T Eb = mat->youngs_modulus;
+  CHECK(parallel.Kn == bondlaw::bond_normal_stiffness(Eb, Db, mat->min_slenderness, parallel.n));
+  CHECK(parallel.Kr == bondlaw::bond_rolling_stiffness(Eb, Db, mat->min_slenderness, parallel.n));
+  CHECK(parallel.Ks == doctest::Approx(static_cast<double>(parallel.Kn / T(2.4))).epsilon(4 * test::eps<T>));
+  CHECK(parallel.Kt == doctest::Approx(static_cast<double>(parallel.Kr / T(1.2))).epsilon(4 * test::eps<T>));
+  CHECK(std::isfinite(parallel.Kn));
+  // Strength at the unregularized m = 0.
+  const T chi = T(1.444) * std::pow(parallel.n, T(0.168));
+  CHECK(parallel.strength.Rnc ==
+        doctest::Approx(static_cast<double>(chi * T(80e6) * std::numbers::pi_v<T> * Db * Db / T(4))).epsilon(16 * test::eps<T>));
+
+  const T Hb = T(0.05) * Db;
+  const auto serial = bondlaw::make_bond_properties(R, R, Db, Hb, mat, fit);
+  CHECK(serial.type == bondlaw::BondType::serial);
+  CHECK(serial.m == doctest::Approx(0.05).epsilon(4 * test::eps<T>));
+  CHECK(serial.Kn == bondlaw::bond_normal_stiffness(Eb, Db, serial.m, serial.n));
+  CHECK(serial.Kn < parallel.Kn);
+  // Above the floor the regularization changes nothing.
+  const auto thick = bondlaw::make_bond_properties(R, R, Db, T(0.5) * Db, mat, fit);
+  CHECK(thick.Kn == bondlaw::bond_normal_stiffness(Eb, Db, T(0.5) * Db / Db, thick.n));
+}
+
+TEST_CASE("Eq. 16: density of the truncated normal and the sampler") {
+  const double b0 = 0.29, w = 0.2;
+  CHECK(bondlaw::bond_size_density(b0, b0, w) == doctest::Approx(3 / (std::sqrt(2 * std::numbers::pi) * w)));
+  CHECK(bondlaw::bond_size_density(b0 + w * 1.0001, b0, w) == 0.0);
+  CHECK(bondlaw::bond_size_density(b0 + w, b0, w) == doctest::Approx(bondlaw::bond_size_density(b0, b0, w) * std::exp(-4.5)));
+  // Density integrates to erf(3/sqrt 2) = 0.9973 over the window (midpoint rule).
+  double integral = 0;
+  const int cells = 20000;
+  for (int i = 0; i < cells; ++i) integral += bondlaw::bond_size_density(b0 - w + (i + 0.5) * 2 * w / cells, b0, w) * 2 * w / cells;
+  CHECK(integral == doctest::Approx(std::erf(3 / std::sqrt(2.0))).epsilon(1e-7));
+
+  bondlaw::BondSizeSampler<double> sample(b0, w);
+  std::mt19937_64 rng(7);
+  double sum = 0, sum2 = 0;
+  const int draws = 200000;
+  for (int i = 0; i < draws; ++i) {
+    const double b = sample(rng);
+    REQUIRE(std::abs(b - b0) <= w);
+    sum += b;
+    sum2 += b * b;
+  }
+  const double mean = sum / draws, sd = std::sqrt(sum2 / draws - mean * mean);
+  CHECK(mean == doctest::Approx(b0).epsilon(0.002));
+  // Truncation at 3 sigma reduces the standard deviation by 1.3 %.
+  CHECK(sd == doctest::Approx(w / 3 * 0.9865).epsilon(0.01));
+  CHECK_THROWS_AS(bondlaw::BondSizeSampler<double>(0.9, 0.2), std::invalid_argument);
+}
