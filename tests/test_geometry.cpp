@@ -30,7 +30,7 @@ TEST_CASE_TEMPLATE("make_bond_properties evaluates Eqs. 3-10 with the regulariza
   CHECK(parallel.n == doctest::Approx(static_cast<double>(n)).epsilon(2 * test::eps<T>));
   const T Eb = mat->youngs_modulus;
   CHECK(parallel.Kn == bondlaw::bond_normal_stiffness(Eb, Db, mat->min_slenderness, parallel.n));
-  CHECK(parallel.Kr == bondlaw::bond_rolling_stiffness(Eb, Db, mat->min_slenderness, parallel.n));
+  CHECK(parallel.Kr == bondlaw::bond_rolling_stiffness(Eb, Db, T(0), parallel.n));  // finite, unregularized
   CHECK(parallel.Ks == doctest::Approx(static_cast<double>(parallel.Kn / T(2.4))).epsilon(4 * test::eps<T>));
   CHECK(parallel.Kt == doctest::Approx(static_cast<double>(parallel.Kr / T(1.2))).epsilon(4 * test::eps<T>));
   CHECK(std::isfinite(parallel.Kn));

@@ -27,7 +27,7 @@ struct BondProperties {
   T n{};   // Ds/Db
   T Kn{};  // Eq. 3 [N/m], at max(m, min_slenderness)
   T Ks{};  // Eq. 4 [N/m]
-  T Kr{};  // Eq. 7 [N m/rad], at max(m, min_slenderness)
+  T Kr{};  // Eq. 7 [N m/rad], at m (finite at m = 0: no regularization needed)
   T Kt{};  // Eq. 8 [N m/rad]
   BondStrength<T> strength;  // Eqs. 9-10, at the unregularized m
 };
@@ -52,10 +52,10 @@ BondProperties<T> make_bond_properties(T R1, T R2, T Db, T Hb, const BondMateria
   b.Hb = Hb;
   b.m = slenderness_ratio(Hb, Db);
   b.n = std::max(size_ratio(Ds, Db), T(1));  // Db <= Ds, guard the rounding of Ds/Db
-  const T m_stiff = std::max(b.m, mat.min_slenderness);
-  b.Kn = bond_normal_stiffness(mat.youngs_modulus, Db, m_stiff, b.n);
+  // Only Eq. 3 diverges at m = 0; Eq. 7 is finite there and keeps the paper's value.
+  b.Kn = bond_normal_stiffness(mat.youngs_modulus, Db, std::max(b.m, mat.min_slenderness), b.n);
   b.Ks = bond_tangential_stiffness(b.Kn, mat.poisson_ratio);
-  b.Kr = bond_rolling_stiffness(mat.youngs_modulus, Db, m_stiff, b.n);
+  b.Kr = bond_rolling_stiffness(mat.youngs_modulus, Db, b.m, b.n);
   b.Kt = bond_twisting_stiffness(b.Kr, mat.poisson_ratio);
   b.strength = bond_strength(b.m, b.n, Db, mat.compressive_strength, mat.tensile_strength, fit.values());
   return b;

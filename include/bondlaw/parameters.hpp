@@ -83,12 +83,12 @@ class BondMaterial {
     T poisson_ratio = T(0.2);            // nu_b
     T compressive_strength = T(80e6);    // sigma_c [Pa]
     T tensile_strength = T(7e6);         // sigma_t [Pa]
-    // Regularization of Eqs. 3 and 7: the stiffnesses are evaluated at
+    // Regularization of Eq. 3 (and so Eq. 4): Kn,b is evaluated at
     // max(m, min_slenderness). The paper's rigid-grain integral diverges like
     // ln(1/m) at a parallel bond (m = 0); a floor on the bond thickness at the
     // axis, h(0) >= min_slenderness * Db, stands for the grains' surface
     // roughness (1 % of Db is ~0.6 um on 0.2 mm grains with beta_b = 0.29).
-    // See docs/formulas.md for its effect on the stiffness.
+    // Eq. 7 is finite at m = 0 and is not regularized. See docs/formulas.md.
     T min_slenderness = T(0.01);
   };
 

@@ -1,0 +1,6 @@
+add_executable(bond_properties bond_properties.cpp)
+target_link_libraries(bond_properties PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+if(BONDLAW_BUILD_TESTS)
+  add_test(NAME example_bond_properties COMMAND bond_properties)
+  set_tests_properties(example_bond_properties PROPERTIES PASS_REGULAR_EXPRESSION "Kn,b  = [0-9]")
+endif()

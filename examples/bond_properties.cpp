@@ -1,0 +1,71 @@
+// Prints the Table 1 and Table 2 constants of the paper's basic parameter set
+// (Section 4.1) for one pair of equal spheres: a parallel bond (Hb = 0) and a
+// serial bond (Hb = 0.05 Db).
+//
+// Usage: bond_properties [--radius R] [--beta-b B]
+#include <bondlaw/bondlaw.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+
+namespace {
+
+void print_bond(const char* title, const bondlaw::BondProperties<double>& b, const bondlaw::FailureFit<double>& fit) {
+  const double Rnc = b.strength.Rnc, Rnt = b.strength.Rnt;
+  const double fn_peak = 0.5;
+  std::printf("\n%s: Db = %.4g m, Hb = %.4g m, m = %.4g, n = %.4g\n", title, b.Db, b.Hb, b.m, b.n);
+  std::printf("  Kn,b  = %.6g N/m      (Eq. 3)\n", b.Kn);
+  std::printf("  Ks,b  = %.6g N/m      (Eq. 4)\n", b.Ks);
+  std::printf("  Kr,b  = %.6g N m/rad  (Eq. 7)\n", b.Kr);
+  std::printf("  Kt,b  = %.6g N m/rad  (Eq. 8)\n", b.Kt);
+  std::printf("  Rnc   = %.6g N        (Eq. 9a, chi_c = %.4g)\n", Rnc,
+              bondlaw::compression_geometry_factor(b.m, b.n, fit->C1, fit->C2, fit->C3));
+  std::printf("  Rnt   = %.6g N        (Eq. 9b)\n", Rnt);
+  std::printf("  at fn = %.2f: Rs = %.6g N, Rr = %.6g N m, Rt = %.6g N m  (Eqs. 11-12)\n", fn_peak,
+              bondlaw::shear_bond_strength(fit->shear(fn_peak), Rnc, Rnt),
+              bondlaw::rolling_bond_strength(fit->rolling(fn_peak), Rnc, Rnt, b.Db),
+              bondlaw::twisting_bond_strength(fit->twisting(fn_peak), Rnc, Rnt, b.Db));
+  std::printf("  bond volume = %.6g m^3\n", bondlaw::bond_volume(b.Db, b.Hb, b.n * b.Db));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  double radius = 1e-4, beta_b = 0.29;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--radius")) radius = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--beta-b")) beta_b = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: %s [--radius R] [--beta-b B]\n", argv[0]);
+      return 2;
+    }
+  }
+  const bondlaw::ParticleParameters<double> particle;  // Section 4.1 defaults
+  const bondlaw::BondMaterial<double> material;
+  const bondlaw::FailureFit<double> fit;
+
+  const double R = bondlaw::harmonic_mean_radius(radius, radius);
+  const double Kn_p = bondlaw::particle_normal_stiffness(particle->youngs_modulus, R);
+  const double Ks_p = bondlaw::particle_tangential_stiffness(Kn_p, particle->stiffness_ratio);
+  const double Rc = bondlaw::contact_radius(particle->contact_size_factor, R);
+  std::printf("bondlaw %d.%d.%d: basic parameter set of Shen, Jiang & Thornton (2016), Section 4.1\n",
+              BONDLAW_VERSION_MAJOR, BONDLAW_VERSION_MINOR, BONDLAW_VERSION_PATCH);
+  std::printf("spheres: R1 = R2 = %.4g m; Ep = %.3g Pa, xi = %g, mu = %g, beta_c = %g, f_c = %g\n", radius,
+              particle->youngs_modulus, particle->stiffness_ratio, particle->friction,
+              particle->contact_size_factor, particle->crushing_factor);
+  std::printf("bond: Eb = %.3g Pa, nu_b = %g, sigma_c = %.3g Pa, sigma_t = %.3g Pa, beta_b = %g, min m = %g\n",
+              material->youngs_modulus, material->poisson_ratio, material->compressive_strength,
+              material->tensile_strength, beta_b, material->min_slenderness);
+  std::printf("\nunbonded contact (Table 1): Rc = %.4g m\n", Rc);
+  std::printf("  Kn,p = %.6g N/m, Ks,p = %.6g N/m, Kr,p = %.6g N m/rad, Kt,p = %.6g N m/rad\n", Kn_p, Ks_p,
+              bondlaw::particle_rolling_stiffness(Kn_p, Rc), bondlaw::particle_twisting_stiffness(Ks_p, Rc));
+
+  const double Db = bondlaw::bond_diameter(beta_b, bondlaw::bond_particle_diameter(R));
+  print_bond("parallel bond", bondlaw::make_bond_properties(radius, radius, Db, 0.0, material, fit), fit);
+  print_bond("serial bond", bondlaw::make_bond_properties(radius, radius, Db, 0.05 * Db, material, fit), fit);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "error: %s\n", e.what());
+  return 1;
+}

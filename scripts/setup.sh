@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the Debian packages bondlaw needs, only those that are missing.
+# Usage: scripts/setup.sh [extra-package ...]   (run as root on Debian 12)
+set -euo pipefail
+packages=(cmake make g++ clang libeigen3-dev doctest-dev libbenchmark-dev "$@")
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
