@@ -11,16 +11,25 @@
 //   Table 2 constants of one bond      bond.hpp
 //   Eq. 16 (bond distribution)         distribution.hpp
 //   Section 4.1 parameters             parameters.hpp
+//   Fig. 3, Tables 1-2 as a law         contact.hpp (state, step, feature switches in features.hpp)
+//   Section 2.5 post-failure rules      post_failure.hpp
+//   kinematics of one contact          kinematics.hpp
+//   critical time step                 timestep.hpp
 // Units are SI; normal forces are positive in compression.
 #pragma once
 
 #include "bond.hpp"
+#include "contact.hpp"
 #include "config.hpp"
 #include "distribution.hpp"
 #include "failure.hpp"
+#include "features.hpp"
 #include "geometry.hpp"
+#include "kinematics.hpp"
 #include "parameters.hpp"
+#include "post_failure.hpp"
 #include "stiffness.hpp"
 #include "strength.hpp"
+#include "timestep.hpp"
 #include "unbonded.hpp"
 #include "vec3.hpp"

@@ -1,0 +1,469 @@
+// The contact law: one side-effect-free step per contact per time step, for
+// unbonded contacts (Table 1), parallel bonds (Fig. 3a: unbonded contact and
+// bond side by side) and serial bonds (Fig. 3b: particle and bond springs in
+// series, locked while intact), with failure (Eq. 13) and the post-failure
+// rules of Section 2.5. docs/contact-law.md is the manual.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "bond.hpp"
+#include "config.hpp"
+#include "failure.hpp"
+#include "features.hpp"
+#include "geometry.hpp"
+#include "kinematics.hpp"
+#include "parameters.hpp"
+#include "post_failure.hpp"
+#include "stiffness.hpp"
+#include "strength.hpp"
+#include "unbonded.hpp"
+#include "vec3.hpp"
+
+namespace bondlaw {
+
+// Which bond, if any, a contact carries now.
+enum class BondState : std::uint8_t { none = 0, parallel = 1, serial = 2 };
+
+// The mutable history of one contact. Zero-initialised it is a fresh
+// unbonded contact. All loads are those sphere 1 exerts on sphere 2, in
+// global coordinates; moments along the normal are stored as scalars.
+template <class T, Features F = full_model>
+struct ContactState {
+  static_assert(F.consistent(), "inconsistent Features: modifications and serial bonds need bonds; "
+                                "Modification 1 needs serial bonds");
+  Vec3<T> shear_force{};                                                     // Fs,p [N]
+  [[no_unique_address]] Maybe<F.rolling, Vec3<T>, 1> rolling_moment{};       // Mr,p [N m]
+  [[no_unique_address]] Maybe<F.twisting, T, 2> twisting_moment{};           // Mt,p [N m]
+  [[no_unique_address]] Maybe<F.bonds, Vec3<T>, 3> bond_shear_force{};       // Fs,b (serial: the series spring) [N]
+  [[no_unique_address]] Maybe<F.bonds && F.rolling, Vec3<T>, 4> bond_rolling_moment{};  // Mr,b [N m]
+  [[no_unique_address]] Maybe<F.bonds && F.twisting, T, 5> bond_twisting_moment{};      // Mt,b [N m]
+  // Intact bond: the overlap at formation, where the bond springs carry no
+  // load. Otherwise: un0 of Eq. 14 for the unbonded normal spring.
+  [[no_unique_address]] Maybe<F.bonds, T, 6> reference_overlap{};            // [m]
+  [[no_unique_address]] Maybe<F.modification2, T, 7> slip{};                 // S since breakage [m]
+  [[no_unique_address]] Maybe<F.modification2, T, 8> initial_contact_radius{};  // Rb at breakage, 0: none [m]
+  [[no_unique_address]] Maybe<F.bonds, BondState, 9> bond{};
+};
+
+// The constants of one bond, built once by ContactLaw::make_bond.
+template <class T, Features F = full_model>
+struct BondConstants {
+  T normal_stiffness{};  // parallel: Kn,b (Eq. 3); serial: Kn,p Kn,b/(Kn,p + Kn,b) [N/m]
+  T shear_stiffness{};   // parallel: Ks,b (Eq. 4); serial: in series with Ks,p [N/m]
+  [[no_unique_address]] Maybe<F.rolling, T, 1> rolling_stiffness{};    // Kr,b (Eq. 7), or in series [N m/rad]
+  [[no_unique_address]] Maybe<F.twisting, T, 2> twisting_stiffness{};  // Kt,b (Eq. 8), or in series [N m/rad]
+  BondStrength<T> strength{};                                          // Eqs. 9-11
+  [[no_unique_address]] Maybe<F.modification2, T, 3> radius{};         // Rb = Db/2 [m]
+  BondType type = BondType::parallel;
+  bool breakable = true;  // false: never checked for failure (the paper's Fig. 22 experiment)
+};
+
+// Loads carried by the bond at breakage (what the events report with diagnostics on).
+template <class T>
+struct BreakageDiagnostics {
+  T fs2{}, fr2{}, ft2{};    // Eq. 13 terms at breakage (0 for compression and tension modes)
+  T normal_force{};         // Fn,b, compression positive [N]
+  Vec3<T> shear_force{};    // Fs,b [N]
+  Vec3<T> rolling_moment{}; // Mr,b [N m]
+  T twisting_moment{};      // Mt,b [N m]
+};
+
+template <class T, Features F = full_model>
+struct BreakageEvent {
+  FailureMode mode = FailureMode::intact;  // intact: no breakage this step
+  BondType type = BondType::parallel;
+  T fn{};                                  // dimensionless normal force at breakage
+  [[no_unique_address]] Maybe<F.diagnostics, BreakageDiagnostics<T>, 1> diagnostics{};
+
+  BONDLAW_HOST_DEVICE constexpr bool occurred() const noexcept { return mode != FailureMode::intact; }
+};
+
+template <class T, Features F = full_model>
+struct StepResult {
+  ContactState<T, F> state;
+  ContactLoads<T> loads;
+  BreakageEvent<T, F> event;
+};
+
+// Stiffness of a contact in each direction, for the time-step helper.
+template <class T>
+struct ContactStiffness {
+  T normal{}, shear{}, rolling{}, twisting{};
+};
+
+namespace detail {
+
+// Rotates stored tangent-plane vectors with the contact frame: a Cayley
+// rotation by the frame's rotation vector (exactly length-preserving, angle
+// within |theta|^3/12 of |theta|), then the projection onto the new tangent
+// plane. A vector lying along the new normal is projected to ~0: no NaN.
+template <class T>
+struct FrameUpdate {
+  Vec3<T> half_rotation, normal;
+  T gain;
+
+  BONDLAW_HOST_DEVICE FrameUpdate(const Vec3<T>& rotation, const Vec3<T>& n) noexcept
+      : half_rotation(rotation * T(0.5)), normal(n), gain(T(2) / (T(1) + squared_norm(half_rotation))) {}
+
+  BONDLAW_HOST_DEVICE Vec3<T> operator()(Vec3<T> v) const noexcept {
+    const Vec3<T> hv = cross(half_rotation, v);
+    v += (hv + cross(half_rotation, hv)) * gain;
+    return v - normal * dot(v, normal);
+  }
+};
+
+// Scales v back onto |v| <= limit (limit >= 0): the slider and the roller.
+template <class T>
+BONDLAW_HOST_DEVICE inline Vec3<T> limit_magnitude(Vec3<T> v, T limit) noexcept {
+  const T m2 = squared_norm(v);
+  if (m2 > limit * limit) v *= limit / std::sqrt(m2);  // m2 > 0 here
+  return v;
+}
+
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T limit_value(T v, T limit) noexcept {
+  return std::min(std::max(v, -limit), limit);
+}
+
+}  // namespace detail
+
+template <class T, Features F = full_model, class ContactShrink = LinearContactShrink<T>>
+class ContactLaw {
+ public:
+  using State = ContactState<T, F>;
+  using Bond = BondConstants<T, F>;
+  using Result = StepResult<T, F>;
+  using Event = BreakageEvent<T, F>;
+  static constexpr Features features = F;
+
+  explicit ContactLaw(const ParticleParameters<T>& particle = ParticleParameters<T>{},
+                      const BondMaterial<T>& material = BondMaterial<T>{}, const FailureFit<T>& fit = FailureFit<T>{},
+                      const PostFailureParameters<T>& post_failure = PostFailureParameters<T>{},
+                      ContactShrink shrink = ContactShrink{})
+      : particle_(particle), material_(material), fit_(fit), post_failure_(post_failure), shrink_(shrink) {}
+
+  const ParticleParameters<T>& particle() const noexcept { return particle_; }
+  const BondMaterial<T>& material() const noexcept { return material_; }
+  const FailureFit<T>& fit() const noexcept { return fit_; }
+
+  // Once per bond: all constants from geometry (sphere radii, bond diameter Db,
+  // gap Hb; Hb = 0 makes a parallel bond) and material. Throws
+  // std::invalid_argument on bad geometry.
+  Bond make_bond(T R1, T R2, T Db, T Hb, bool breakable = true) const
+    requires(F.bonds)
+  {
+    const BondProperties<T> p = make_bond_properties(R1, R2, Db, Hb, material_, fit_);
+    if constexpr (!F.serial)
+      detail::require(p.type == BondType::parallel, "bond geometry: Hb (serial bonds are switched off)", Hb, "0");
+    Bond b;
+    b.type = p.type;
+    b.breakable = breakable;
+    b.strength = p.strength;
+    if constexpr (F.modification2) b.radius = Db / T(2);
+    T Kn = p.Kn, Ks = p.Ks, Kr = p.Kr, Kt = p.Kt;
+    if (p.type == BondType::serial) {
+      const ContactStiffness<T> particle_k = particle_stiffness(harmonic_mean_radius(R1, R2), T(0));
+      Kn = series_stiffness(particle_k.normal, Kn);
+      Ks = series_stiffness(particle_k.shear, Ks);
+      Kr = series_stiffness(particle_k.rolling, Kr);
+      Kt = series_stiffness(particle_k.twisting, Kt);
+    }
+    b.normal_stiffness = Kn;
+    b.shear_stiffness = Ks;
+    if constexpr (F.rolling) b.rolling_stiffness = Kr;
+    if constexpr (F.twisting) b.twisting_stiffness = Kt;
+    return b;
+  }
+
+  // The state of a contact whose bond forms now, at the given overlap (a serial
+  // bond forms across its gap: overlap = -Hb). Bond material is deposited
+  // stress-free; a parallel bond keeps the unbonded loads the contact carries.
+  BONDLAW_HOST_DEVICE State form_bond(const State& before, const Bond& bond, T overlap_at_formation) const noexcept
+    requires(F.bonds)
+  {
+    State s = before;
+    s.bond_shear_force = {};
+    if constexpr (F.rolling) s.bond_rolling_moment = {};
+    if constexpr (F.twisting) s.bond_twisting_moment = T(0);
+    s.reference_overlap = overlap_at_formation;
+    if constexpr (F.modification2) {
+      s.slip = T(0);
+      s.initial_contact_radius = T(0);
+    }
+    if (bond.type == BondType::serial) {  // the gap carried no unbonded load
+      s.shear_force = {};
+      if constexpr (F.rolling) s.rolling_moment = {};
+      if constexpr (F.twisting) s.twisting_moment = T(0);
+    }
+    s.bond = bond.type == BondType::serial ? BondState::serial : BondState::parallel;
+    return s;
+  }
+
+  // One step of a bonded (or formerly bonded) contact.
+  BONDLAW_HOST_DEVICE Result step(const State& state, const Bond& bond, const ContactKinematics<T>& k) const noexcept
+    requires(F.bonds)
+  {
+    return step_impl<true>(state, &bond, k);
+  }
+
+  // One step of a contact that has no bond constants (never bonded, or its
+  // bond is gone). A state still marked bonded is stepped as unbonded.
+  BONDLAW_HOST_DEVICE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
+    return step_impl<false>(state, nullptr, k);
+  }
+
+  // Table 1 stiffnesses of the unbonded contact at harmonic radius R; Rc from
+  // Modification 2 when `contact_radius` > 0, else beta_c R.
+  BONDLAW_HOST_DEVICE ContactStiffness<T> particle_stiffness(T R, T contact_radius_now) const noexcept {
+    const auto& p = particle_.values();
+    const T Rc = contact_radius_now > T(0) ? contact_radius_now : bondlaw::contact_radius(p.contact_size_factor, R);
+    const T Kn = particle_normal_stiffness(p.youngs_modulus, R);
+    const T Ks = particle_tangential_stiffness(Kn, p.stiffness_ratio);
+    return {Kn, Ks, particle_rolling_stiffness(Kn, Rc), particle_twisting_stiffness(Ks, Rc)};
+  }
+
+  // The stiffness a contact presents now in each direction (unbonded: Table 1;
+  // parallel: Table 1 + bond; serial: the series springs).
+  BONDLAW_HOST_DEVICE ContactStiffness<T> stiffness(const State& s, const Bond* bond, T R1, T R2) const noexcept {
+    T Rc0 = T(0);
+    if constexpr (F.modification2)
+      Rc0 = s.initial_contact_radius > T(0) ? shrink_(s.initial_contact_radius, unbonded_radius(R1, R2), s.slip) : T(0);
+    ContactStiffness<T> k = particle_stiffness(harmonic_mean_radius(R1, R2), Rc0);
+    if constexpr (F.bonds) {
+      if (bond != nullptr && s.bond != BondState::none) {
+        T Kr = T(0), Kt = T(0);
+        if constexpr (F.rolling) Kr = bond->rolling_stiffness;
+        if constexpr (F.twisting) Kt = bond->twisting_stiffness;
+        if (s.bond == BondState::serial) return {bond->normal_stiffness, bond->shear_stiffness, Kr, Kt};
+        k.normal += bond->normal_stiffness;
+        k.shear += bond->shear_stiffness;
+        k.rolling += Kr;
+        k.twisting += Kt;
+      }
+    }
+    return k;
+  }
+
+ private:
+  BONDLAW_HOST_DEVICE T unbonded_radius(T R1, T R2) const noexcept {
+    return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
+  }
+
+  template <bool WithBond>
+  BONDLAW_HOST_DEVICE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
+
+  // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
+  // loads to the unbonded contact (then limited by its peaks).
+  BONDLAW_HOST_DEVICE void break_serial(Result& r, const Bond& bond, T fn, T Fn, const ContactKinematics<T>& k,
+                                        T Kn_p) const noexcept;
+
+  ParticleParameters<T> particle_;
+  BondMaterial<T> material_;
+  FailureFit<T> fit_;
+  PostFailureParameters<T> post_failure_;
+  ContactShrink shrink_;
+};
+
+template <class T, Features F, class ContactShrink>
+template <bool WithBond>
+BONDLAW_HOST_DEVICE auto ContactLaw<T, F, ContactShrink>::step_impl(const State& before, const Bond* bond,
+                                                                     const ContactKinematics<T>& k) const noexcept
+    -> Result {
+  const auto& p = particle_.values();
+  Result r;
+  State& s = r.state;
+  s = before;
+  const Vec3<T> n = k.normal;
+
+  // Objectivity: stored vectors turn with the contact frame.
+  const detail::FrameUpdate<T> turn(k.frame_rotation, n);
+  s.shear_force = turn(s.shear_force);
+  if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
+  if constexpr (F.bonds) {
+    s.bond_shear_force = turn(s.bond_shear_force);
+    if constexpr (F.rolling) s.bond_rolling_moment = turn(s.bond_rolling_moment);
+  }
+
+  // Increments of this step (Tables 1 and 2: u_s dt, w_r dt, w_t dt).
+  const Vec3<T> shear_increment = (k.contact_velocity - n * dot(k.contact_velocity, n)) * k.dt;
+  const T twist_rate = dot(k.relative_angular_velocity, n);
+  [[maybe_unused]] const Vec3<T> roll_increment = (k.relative_angular_velocity - n * twist_rate) * k.dt;
+  [[maybe_unused]] const T twist_increment = twist_rate * k.dt;
+
+  const T R = harmonic_mean_radius(k.radius1, k.radius2);
+  const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
+
+  [[maybe_unused]] BondState bond_state = BondState::none;
+  if constexpr (F.bonds && WithBond) bond_state = s.bond;
+
+  // Serial bond, intact: one set of series springs, locked (no slider,
+  // roller or twister), tension transmitted.
+  if constexpr (F.serial && WithBond) {
+    if (bond_state == BondState::serial) {
+      const T Fn = bond->normal_stiffness * (k.overlap - s.reference_overlap);
+      s.bond_shear_force += shear_increment * bond->shear_stiffness;
+      Vec3<T> moment{};
+      T Mr2 = T(0), Mt2 = T(0);
+      if constexpr (F.rolling) {
+        s.bond_rolling_moment += roll_increment * bond->rolling_stiffness;
+        moment = s.bond_rolling_moment;
+        Mr2 = squared_norm(s.bond_rolling_moment);
+      }
+      if constexpr (F.twisting) {
+        s.bond_twisting_moment += twist_increment * bond->twisting_stiffness;
+        moment += n * s.bond_twisting_moment;
+        Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
+      }
+      r.loads = {n * Fn + s.bond_shear_force, moment, Fn};
+      if (bond->breakable) {
+        const FailureDiagnostics<T> f =
+            check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), Mr2, Mt2);
+        if (!f.intact()) {
+          r.event.mode = f.mode;
+          r.event.type = BondType::serial;
+          r.event.fn = f.fn;
+          if constexpr (F.diagnostics) {
+            const FailureDiagnostics<T> d =
+                evaluate_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), Mr2, Mt2);
+            auto& out = r.event.diagnostics;
+            out.fs2 = d.fs2;
+            out.fr2 = d.fr2;
+            out.ft2 = d.ft2;
+            out.normal_force = Fn;
+            out.shear_force = s.bond_shear_force;
+            if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
+            if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
+          }
+          break_serial(r, *bond, f.fn, Fn, k, Kn_p);
+        }
+      }
+      return r;
+    }
+  }
+
+  // Unbonded contact, Table 1 (alone, or beside an intact parallel bond).
+  T un0 = T(0);
+  if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
+  const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
+  const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
+  s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
+  r.loads.force = n * Fn_p + s.shear_force;
+  r.loads.normal_force = Fn_p;
+  if constexpr (F.rolling || F.twisting) {
+    T Rc = contact_radius(p.contact_size_factor, R);
+    if constexpr (F.modification2) {
+      if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
+        s.slip += norm(shear_increment);
+        Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
+      }
+    }
+    if constexpr (F.rolling) {
+      s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+                                                 rolling_limit(p.crushing_factor, Fn_p, Rc));
+      r.loads.moment = s.rolling_moment;
+    }
+    if constexpr (F.twisting) {
+      s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                              twisting_limit(p.friction, Fn_p, Rc));
+      r.loads.moment += n * s.twisting_moment;
+    }
+  }
+
+  // Parallel bond, intact: Table 2 springs beside the unbonded contact.
+  if constexpr (F.bonds && WithBond) {
+    if (bond_state == BondState::parallel) {
+      const T Fn_b = bond->normal_stiffness * (k.overlap - s.reference_overlap);
+      s.bond_shear_force += shear_increment * bond->shear_stiffness;
+      Vec3<T> moment{};
+      T Mr2 = T(0), Mt2 = T(0);
+      if constexpr (F.rolling) {
+        s.bond_rolling_moment += roll_increment * bond->rolling_stiffness;
+        moment = s.bond_rolling_moment;
+        Mr2 = squared_norm(s.bond_rolling_moment);
+      }
+      if constexpr (F.twisting) {
+        s.bond_twisting_moment += twist_increment * bond->twisting_stiffness;
+        moment += n * s.bond_twisting_moment;
+        Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
+      }
+      FailureDiagnostics<T> f;
+      if (bond->breakable) f = check_failure(fit_, bond->strength, Fn_b, squared_norm(s.bond_shear_force), Mr2, Mt2);
+      if (f.intact()) {
+        r.loads.force += n * Fn_b + s.bond_shear_force;
+        r.loads.moment += moment;
+        r.loads.normal_force += Fn_b;
+      } else {  // breakage removes the bond loads at once; the physical contact goes on
+        r.event.mode = f.mode;
+        r.event.type = BondType::parallel;
+        r.event.fn = f.fn;
+        if constexpr (F.diagnostics) {
+          const FailureDiagnostics<T> d =
+              evaluate_failure(fit_, bond->strength, Fn_b, squared_norm(s.bond_shear_force), Mr2, Mt2);
+          auto& out = r.event.diagnostics;
+          out.fs2 = d.fs2;
+          out.fr2 = d.fr2;
+          out.ft2 = d.ft2;
+          out.normal_force = Fn_b;
+          out.shear_force = s.bond_shear_force;
+          if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
+          if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
+        }
+        s.bond = BondState::none;
+        s.reference_overlap = T(0);  // a parallel bond uses no Modification 1
+        s.bond_shear_force = {};
+        if constexpr (F.rolling) s.bond_rolling_moment = {};
+        if constexpr (F.twisting) s.bond_twisting_moment = T(0);
+        if constexpr (F.modification2) {
+          s.slip = T(0);
+          s.initial_contact_radius = bond->radius > unbonded_radius(k.radius1, k.radius2) ? bond->radius : T(0);
+        }
+      }
+    }
+  }
+  return r;
+}
+
+template <class T, Features F, class ContactShrink>
+BONDLAW_HOST_DEVICE void ContactLaw<T, F, ContactShrink>::break_serial(Result& r, const Bond& bond, T fn, T Fn,
+                                                                       const ContactKinematics<T>& k,
+                                                                       T Kn_p) const noexcept {
+  if constexpr (F.serial) {
+    State& s = r.state;
+    const auto& p = particle_.values();
+    const Vec3<T> n = k.normal;
+    T un0 = T(0);
+    if constexpr (F.modification1)
+      un0 = reference_overlap_after_breakage(fn, Fn, k.overlap, T(s.reference_overlap), Kn_p,
+                                             post_failure_->crushed_fn);
+    s.reference_overlap = un0;
+    s.bond = BondState::none;
+    const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
+    T Rc = unbonded_radius(k.radius1, k.radius2);
+    if constexpr (F.modification2) {
+      s.slip = T(0);
+      s.initial_contact_radius = bond.radius > Rc ? bond.radius : T(0);
+      Rc = std::max(Rc, T(s.initial_contact_radius));
+    }
+    (void)bond;
+    (void)Rc;
+    // The bond's tangential loads pass to the unbonded contact, limited by its peaks.
+    s.shear_force = detail::limit_magnitude(s.bond_shear_force, sliding_limit(p.friction, Fn_p));
+    s.bond_shear_force = {};
+    r.loads = {n * Fn_p + s.shear_force, Vec3<T>{}, Fn_p};
+    if constexpr (F.rolling) {
+      s.rolling_moment = detail::limit_magnitude(s.bond_rolling_moment, rolling_limit(p.crushing_factor, Fn_p, Rc));
+      s.bond_rolling_moment = {};
+      r.loads.moment = s.rolling_moment;
+    }
+    if constexpr (F.twisting) {
+      s.twisting_moment = detail::limit_value(s.bond_twisting_moment, twisting_limit(p.friction, Fn_p, Rc));
+      s.bond_twisting_moment = T(0);
+      r.loads.moment += n * s.twisting_moment;
+    }
+  }
+}
+
+}  // namespace bondlaw

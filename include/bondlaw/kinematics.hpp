@@ -1,0 +1,79 @@
+// Contact kinematics: the inputs of one step, computed from two spheres'
+// states as the 2015 unbonded model defines them (normal from sphere 1 to
+// sphere 2, rates from w1 - w2, lever arms R - un/2), and the helper that
+// turns a contact's loads into each sphere's force and torque.
+#pragma once
+
+#include <cmath>
+
+#include "config.hpp"
+#include "vec3.hpp"
+
+namespace bondlaw {
+
+template <class T>
+struct ContactKinematics {
+  Vec3<T> normal{};                     // unit normal, from sphere 1 to sphere 2
+  T overlap{};                          // un = R1 + R2 - distance [m]; > 0 in contact, < 0 a gap
+  Vec3<T> contact_velocity{};           // velocity of sphere 1's contact point relative to sphere 2's [m/s]
+  Vec3<T> relative_angular_velocity{};  // w1 - w2 [rad/s]
+  Vec3<T> frame_rotation{};             // rotation of the contact frame over this step [rad]; zero: project only
+  T radius1{}, radius2{};               // [m]
+  T dt{};                               // [s]
+};
+
+// From the two spheres' positions x, velocities v, angular velocities w and
+// radii R. frame_rotation is the pair's rigid rotation over dt: the rate of
+// the normal (n x dn/dt) plus the mean spin of the two spheres about n.
+template <class T>
+BONDLAW_HOST_DEVICE inline ContactKinematics<T> contact_kinematics(const Vec3<T>& x1, const Vec3<T>& v1,
+                                                                   const Vec3<T>& w1, T R1, const Vec3<T>& x2,
+                                                                   const Vec3<T>& v2, const Vec3<T>& w2, T R2,
+                                                                   T dt) noexcept {
+  ContactKinematics<T> k;
+  const Vec3<T> branch = x2 - x1;
+  const T distance = norm(branch);
+  k.normal = branch * (T(1) / distance);
+  k.overlap = R1 + R2 - distance;
+  const T arm1 = R1 - k.overlap / T(2), arm2 = R2 - k.overlap / T(2);
+  const Vec3<T> point1 = v1 + cross(w1, k.normal * arm1);
+  const Vec3<T> point2 = v2 + cross(w2, k.normal * (-arm2));
+  k.contact_velocity = point1 - point2;
+  k.relative_angular_velocity = w1 - w2;
+  const Vec3<T> normal_rate = (v2 - v1 - k.normal * dot(v2 - v1, k.normal)) * (T(1) / distance);
+  const T mean_spin = dot(w1 + w2, k.normal) / T(2);
+  k.frame_rotation = (cross(k.normal, normal_rate) + k.normal * mean_spin) * dt;
+  k.radius1 = R1;
+  k.radius2 = R2;
+  k.dt = dt;
+  return k;
+}
+
+// The loads of a contact: what sphere 1 exerts on sphere 2. Sphere 1 gets the opposite.
+template <class T>
+struct ContactLoads {
+  Vec3<T> force{};    // total force on sphere 2 [N]: normal_force n + tangential
+  Vec3<T> moment{};   // rolling + twisting moment on sphere 2 [N m]
+  T normal_force{};   // compression positive [N] (unbonded + bond parts)
+};
+
+template <class T>
+struct SphereLoads {
+  Vec3<T> force1{}, torque1{}, force2{}, torque2{};
+};
+
+// Each sphere's force and torque about its own centre (lever arms R - un/2).
+template <class T>
+BONDLAW_HOST_DEVICE inline SphereLoads<T> sphere_loads(const ContactLoads<T>& loads,
+                                                      const ContactKinematics<T>& k) noexcept {
+  const T arm1 = k.radius1 - k.overlap / T(2), arm2 = k.radius2 - k.overlap / T(2);
+  const Vec3<T> n_cross_f = cross(k.normal, loads.force);
+  SphereLoads<T> s;
+  s.force2 = loads.force;
+  s.force1 = -loads.force;
+  s.torque1 = -(n_cross_f * arm1) - loads.moment;  // contact point x1 + arm1 n, force -F
+  s.torque2 = -(n_cross_f * arm2) + loads.moment;  // contact point x2 - arm2 n, force +F
+  return s;
+}
+
+}  // namespace bondlaw

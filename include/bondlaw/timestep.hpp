@@ -1,0 +1,60 @@
+// Critical time step of explicit central-difference integration (velocity
+// Verlet, leapfrog) for one contact between two spheres: stable while
+// omega_max dt <= 2, omega_max^2 the largest eigenvalue of M^-1 K.
+//
+//   normal:           omega^2 = Kn (1/m1 + 1/m2)
+//   shear + rolling:  the shear spring acts on du = u1 - u2 + R1 phi1 + R2 phi2,
+//                     the rolling spring on phi1 - phi2 (phi about n x t), so
+//                     omega^2 = largest eigenvalue of [[Ks A, Ks C], [Kr C, Kr B]],
+//                     A = 1/m1 + 1/m2 + R1^2/I1 + R2^2/I2, B = 1/I1 + 1/I2, C = R1/I1 - R2/I2
+//   twisting:         omega^2 = Kt (1/I1 + 1/I2)
+//
+// The shear-rotation mode is often the stiffest: for equal solid spheres
+// A = 7/m, so a bond with Ks,b = Kn,b/2.4 limits the step more than its normal spring.
+// In an assembly a sphere feels all its contacts at once: apply a safety factor
+// (or sum the stiffnesses per sphere).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "config.hpp"
+
+namespace bondlaw {
+
+template <class T>
+struct CriticalTimeStep {
+  T normal{}, shear_rolling{}, twisting{};  // [s]; +inf for a mode without stiffness
+
+  BONDLAW_HOST_DEVICE constexpr T min() const noexcept { return std::min(normal, std::min(shear_rolling, twisting)); }
+};
+
+template <class T>
+struct SphereInertia {
+  T mass{};               // [kg]
+  T moment_of_inertia{};  // [kg m^2]; 0.4 m R^2 for a solid sphere
+  T radius{};             // lever arm to the contact [m]
+};
+
+namespace detail {
+template <class T>
+BONDLAW_HOST_DEVICE inline T step_for(T omega_squared) noexcept {
+  return omega_squared > T(0) ? T(2) / std::sqrt(omega_squared) : std::numeric_limits<T>::infinity();
+}
+}  // namespace detail
+
+// Kn, Ks [N/m], Kr, Kt [N m/rad]: a contact's stiffness (ContactLaw::stiffness gives it).
+template <class T>
+BONDLAW_HOST_DEVICE inline CriticalTimeStep<T> critical_time_step(T Kn, T Ks, T Kr, T Kt, const SphereInertia<T>& s1,
+                                                                  const SphereInertia<T>& s2) noexcept {
+  const T inv_m = T(1) / s1.mass + T(1) / s2.mass;
+  const T inv_I = T(1) / s1.moment_of_inertia + T(1) / s2.moment_of_inertia;
+  const T A = inv_m + s1.radius * s1.radius / s1.moment_of_inertia + s2.radius * s2.radius / s2.moment_of_inertia;
+  const T C = s1.radius / s1.moment_of_inertia - s2.radius / s2.moment_of_inertia;
+  const T p = Ks * A, q = Kr * inv_I;
+  const T shear_rolling = (p + q) / T(2) + std::sqrt((p - q) * (p - q) / T(4) + Ks * Kr * C * C);
+  return {detail::step_for(Kn * inv_m), detail::step_for(shear_rolling), detail::step_for(Kt * inv_I)};
+}
+
+}  // namespace bondlaw

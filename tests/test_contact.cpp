@@ -1,0 +1,471 @@
+// The contact law (contact.hpp): Table 1 responses, parallel and serial
+// composition, breakage on every loading path against hand values of
+// Eqs. 9-13, post-failure rules, objectivity, energy and pair symmetry.
+#include <doctest/doctest.h>
+
+#include <bondlaw/bondlaw.hpp>
+#include <cmath>
+#include <random>
+#include <type_traits>
+
+#include "test_support.hpp"
+
+using bondlaw::BondState;
+using bondlaw::FailureMode;
+using bondlaw::Features;
+using bondlaw::Vec3;
+
+namespace {
+
+template <class T>
+constexpr T R0 = T(1e-4);  // sphere radius of the tests [m]
+
+// Imposes relative motion on one contact with a fixed normal (+z) and steps the law.
+template <class T, Features F = bondlaw::full_model>
+struct Rig {
+  using Law = bondlaw::ContactLaw<T, F>;
+  Law law;
+  typename Law::State s{};
+  typename Law::Bond bond{};
+  bool bonded = false;
+  bondlaw::ContactKinematics<T> k{};
+
+  explicit Rig(Law l = Law{}) : law(l) {
+    k.normal = {0, 0, 1};
+    k.radius1 = k.radius2 = R0<T>;
+    k.dt = T(1e-7);
+  }
+
+  void form(T Db, T Hb, bool breakable = true) {
+    bond = law.make_bond(R0<T>, R0<T>, Db, Hb, breakable);
+    k.overlap = -Hb;
+    s = law.form_bond(s, bond, k.overlap);
+    bonded = true;
+  }
+
+  // Overlap change, relative shear displacement of the contact points, relative rotation (w1 - w2) dt.
+  typename Law::Result move(T d_overlap, Vec3<T> d_shear, Vec3<T> d_rotation = {}) {
+    k.overlap += d_overlap;
+    k.contact_velocity = d_shear * (T(1) / k.dt) + Vec3<T>{0, 0, d_overlap / k.dt};
+    k.relative_angular_velocity = d_rotation * (T(1) / k.dt);
+    auto r = bonded ? law.step(s, bond, k) : law.step(s, k);
+    s = r.state;
+    return r;
+  }
+
+  T Kn_p() const { return T(2) * law.particle()->youngs_modulus * R0<T>; }
+  T Rc() const { return law.particle()->contact_size_factor * R0<T>; }
+};
+
+template <class T>
+T tol() {
+  return sizeof(T) == 4 ? T(2e-5) : T(1e-12);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("unbonded normal: Fn = Kn,p un, no tension", T, float, double) {
+  Rig<T> rig;
+  auto r = rig.move(T(1e-7), {});
+  CHECK(r.loads.normal_force == doctest::Approx(rig.Kn_p() * 1e-7).epsilon(tol<T>()));
+  CHECK(r.loads.force.z == doctest::Approx(rig.Kn_p() * 1e-7).epsilon(tol<T>()));
+  r = rig.move(T(-2e-7), {});
+  CHECK(r.loads.normal_force == T(0));
+  CHECK(r.loads.force == Vec3<T>{});
+}
+
+TEST_CASE_TEMPLATE("unbonded tangential, rolling and twisting: Table 1 slopes, then the peak holds", T, float,
+                   double) {
+  Rig<T> rig;
+  const T un = T(1e-7);
+  rig.move(un, {});
+  const T Fn = rig.Kn_p() * un, Ks = rig.Kn_p() / T(5), Rc = rig.Rc();
+  const T Kr = T(0.25) * rig.Kn_p() * Rc * Rc, Kt = T(0.5) * Ks * Rc * Rc;
+  const T Fs_peak = T(0.5) * Fn, Mr_peak = T(0.25) * T(4) * Fn * Rc, Mt_peak = T(0.65) * T(0.5) * Fn * Rc;
+  // Shear along x, rolling about y, twisting about z, all at once: each direction is independent.
+  const T du = Fs_peak / Ks / T(100), dthr = Mr_peak / Kr / T(80), dtht = Mt_peak / Kt / T(60);
+  for (int i = 1; i <= 200; ++i) {
+    const auto r = rig.move(T(0), {du, 0, 0}, {0, dthr, dtht});
+    INFO("step ", i);
+    const T fs = r.state.shear_force.x, mr = r.state.rolling_moment.y, mt = r.state.twisting_moment;
+    if (i < 100) CHECK(fs == doctest::Approx(Ks * du * T(i)).epsilon(tol<T>()));
+    else CHECK(fs == doctest::Approx(Fs_peak).epsilon(tol<T>()));
+    if (i < 80) CHECK(mr == doctest::Approx(Kr * dthr * T(i)).epsilon(tol<T>()));
+    else CHECK(mr == doctest::Approx(Mr_peak).epsilon(tol<T>()));
+    if (i < 60) CHECK(mt == doctest::Approx(Kt * dtht * T(i)).epsilon(tol<T>()));
+    else CHECK(mt == doctest::Approx(Mt_peak).epsilon(tol<T>()));
+    CHECK(std::abs(r.state.shear_force.y) == T(0));
+    CHECK(r.loads.moment.y == mr);
+    CHECK(r.loads.moment.z == mt);
+  }
+  // Reversal unloads elastically from the peak.
+  const auto back = rig.move(T(0), {-du, 0, 0});
+  CHECK(back.state.shear_force.x == doctest::Approx(Fs_peak - Ks * du).epsilon(tol<T>()));
+}
+
+TEST_CASE_TEMPLATE("parallel bond: stiffness is the sum, bond carries tension", T, float, double) {
+  Rig<T> rig;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  rig.form(Db, T(0));
+  CHECK(rig.s.bond == BondState::parallel);
+  const T Kn_sum = rig.Kn_p() + rig.bond.normal_stiffness;
+  auto r = rig.move(T(1e-8), {});
+  CHECK(r.loads.normal_force == doctest::Approx(Kn_sum * 1e-8).epsilon(tol<T>()));
+  r = rig.move(T(-2e-8), {});  // gap of 1e-8: only the bond, in tension
+  CHECK(r.loads.normal_force == doctest::Approx(-rig.bond.normal_stiffness * 1e-8).epsilon(tol<T>()));
+  CHECK(r.loads.force.z == r.loads.normal_force);
+  rig.move(T(2e-8), {});  // back to 1e-8 overlap
+  const T Ks_sum = rig.Kn_p() / T(5) + rig.bond.shear_stiffness;
+  r = rig.move(T(0), {T(1e-10), 0, 0});
+  CHECK(r.loads.force.x == doctest::Approx(Ks_sum * 1e-10).epsilon(tol<T>()));
+  const T Rc = rig.Rc();
+  const T Kr_sum = T(0.25) * rig.Kn_p() * Rc * Rc + rig.bond.rolling_stiffness;
+  r = rig.move(T(0), {}, {T(1e-6), 0, 0});
+  CHECK(r.loads.moment.x == doctest::Approx(Kr_sum * 1e-6).epsilon(tol<T>()));
+}
+
+TEST_CASE_TEMPLATE("serial bond: series stiffness, locked against sliding, tension transmitted", T, float, double) {
+  Rig<T> rig;
+  const T Db = T(0.29) * T(2) * R0<T>, Hb = T(0.05) * Db;
+  rig.form(Db, Hb);
+  CHECK(rig.s.bond == BondState::serial);
+  const auto props = bondlaw::make_bond_properties(R0<T>, R0<T>, Db, Hb, rig.law.material(), rig.law.fit());
+  const T Kn = rig.Kn_p() * props.Kn / (rig.Kn_p() + props.Kn);
+  const T Ks = rig.Kn_p() / T(5) * props.Ks / (rig.Kn_p() / T(5) + props.Ks);
+  CHECK(rig.bond.normal_stiffness == doctest::Approx(Kn).epsilon(8 * test::eps<T>));
+  CHECK(rig.bond.shear_stiffness == doctest::Approx(Ks).epsilon(8 * test::eps<T>));
+  auto r = rig.move(T(-1e-8), {});  // pulled apart: tension through the bond
+  CHECK(r.loads.normal_force == doctest::Approx(-Kn * 1e-8).epsilon(tol<T>()));
+  // Shear far beyond mu |Fn|: no slider while the bond is intact.
+  for (int i = 0; i < 20; ++i) r = rig.move(T(0), {T(1e-9), 0, 0});
+  CHECK(r.event.mode == FailureMode::intact);
+  CHECK(r.loads.force.x == doctest::Approx(Ks * 2e-8).epsilon(tol<T>()));
+  CHECK(std::abs(r.loads.force.x) > T(0.5) * std::abs(r.loads.normal_force));
+}
+
+namespace {
+
+enum class Path { tension, compression, shear, rolling, twisting, shear_rolling, shear_twisting };
+
+struct PathCase {
+  Path path;
+  bool serial;
+};
+
+// Drives a fresh bond along `path` in 1000-ish equal steps and checks that it
+// breaks in the step where the hand value of Eqs. 9-13 is crossed.
+template <class T>
+void check_breakage(PathCase c) {
+  Rig<T> rig;
+  const T Db = T(0.29) * T(2) * R0<T>, Hb = c.serial ? T(0.05) * Db : T(0);
+  rig.form(Db, Hb);
+  const auto& b = rig.bond;
+  const auto& fit = rig.law.fit();
+  const T Rnc = b.strength.Rnc, Rnt = b.strength.Rnt, range = Rnc + Rnt;
+  const T fn0 = Rnt / range;  // Fn,b = 0 on the shear-like paths
+  const T Rs = fit->shear(fn0) * range, Rr = fit->rolling(fn0) * range * Db / T(2),
+          Rt = fit->twisting(fn0) * range * Db / T(2);
+  // Direction of the imposed motion per unit path parameter, and the parameter at breakage.
+  T a_n = 0, a_s = 0, a_r = 0, a_t = 0, at_break = 0;
+  FailureMode mode = FailureMode::coupled;
+  switch (c.path) {
+    case Path::tension: a_n = T(-1), at_break = Rnt / b.normal_stiffness, mode = FailureMode::tension; break;
+    case Path::compression: a_n = T(1), at_break = Rnc / b.normal_stiffness, mode = FailureMode::compression; break;
+    case Path::shear: a_s = T(1), at_break = Rs / b.shear_stiffness; break;
+    case Path::rolling: a_r = T(1), at_break = Rr / b.rolling_stiffness; break;
+    case Path::twisting: a_t = T(1), at_break = Rt / b.twisting_stiffness; break;
+    case Path::shear_rolling: {
+      a_s = T(1), a_r = T(1) / Db;  // one shear displacement of Db per radian
+      const T x = b.shear_stiffness * a_s / Rs, y = b.rolling_stiffness * a_r / Rr;
+      at_break = T(1) / std::sqrt(x * x + y * y);
+      break;
+    }
+    case Path::shear_twisting: {
+      a_s = T(1), a_t = T(1) / Db;
+      const T x = b.shear_stiffness * a_s / Rs, y = b.twisting_stiffness * a_t / Rt;
+      at_break = T(1) / std::sqrt(x * x + y * y);
+      break;
+    }
+  }
+  // On the parallel shear-like paths the unbonded part would slide at zero
+  // normal force; it carries nothing there, so the bond alone is checked.
+  const T step = at_break / T(997.3);
+  for (int i = 1; i <= 2000; ++i) {
+    const auto r = rig.move(a_n * step, {a_s * step, 0, 0}, {a_r * step, 0, a_t * step});
+    if (!r.event.occurred()) continue;
+    const T at = step * T(i);
+    INFO("path ", static_cast<int>(c.path), " serial ", c.serial, " broke at ", at, " predicted ", at_break);
+    CHECK(at >= at_break * (T(1) - 64 * test::eps<T>));
+    CHECK(at - step < at_break * (T(1) + 64 * test::eps<T>));
+    CHECK(r.event.mode == mode);
+    CHECK(r.event.type == (c.serial ? bondlaw::BondType::serial : bondlaw::BondType::parallel));
+    CHECK(r.state.bond == BondState::none);
+    const auto& d = r.event.diagnostics;
+    if (mode == FailureMode::coupled) {
+      CHECK(r.event.fn == doctest::Approx(fn0).epsilon(tol<T>()));
+      const T sum = d.fs2 + d.fr2 + d.ft2;
+      CHECK(sum >= T(1));
+      CHECK(sum <= T(1.003));  // one step of 1/997 in displacement
+      CHECK(d.normal_force == doctest::Approx(0).epsilon(tol<T>()));
+      if (a_r == T(0)) CHECK(d.fr2 == T(0));
+      if (a_t == T(0)) CHECK(d.ft2 == T(0));
+      if (a_s == T(0)) CHECK(d.fs2 == T(0));
+      if (a_s != T(0) && a_r == T(0) && a_t == T(0)) CHECK(d.shear_force.x == doctest::Approx(Rs).epsilon(0.002));
+    } else {
+      CHECK(d.normal_force == doctest::Approx(mode == FailureMode::tension ? -Rnt : Rnc).epsilon(0.002));
+    }
+    return;
+  }
+  FAIL("no breakage");
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("breakage on every pure and combined path at the hand value of Eqs. 9-13", T, float, double) {
+  for (bool serial : {false, true})
+    for (Path p : {Path::tension, Path::compression, Path::shear, Path::rolling, Path::twisting,
+                   Path::shear_rolling, Path::shear_twisting})
+      check_breakage<T>({p, serial});
+}
+
+TEST_CASE_TEMPLATE("an unbreakable bond holds any load", T, float, double) {
+  Rig<T> rig;
+  rig.form(T(0.29) * T(2) * R0<T>, T(0), false);
+  for (int i = 0; i < 100; ++i) {
+    const auto r = rig.move(T(-1e-8), {T(1e-8), 0, 0});
+    CHECK(!r.event.occurred());
+  }
+  CHECK(rig.s.bond == BondState::parallel);
+}
+
+TEST_CASE_TEMPLATE("parallel breakage drops the bond loads at once; the contact goes on", T, float, double) {
+  Rig<T> rig;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  rig.form(Db, T(0));
+  rig.move(T(2e-7), {});  // in contact: the unbonded part carries Kn,p un
+  const T Fn_p = rig.Kn_p() * T(2e-7);
+  typename Rig<T>::Law::Result r;
+  for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(0), {}, {T(1e-4), 0, 0});
+  REQUIRE(r.event.occurred());
+  CHECK(r.loads.normal_force == doctest::Approx(Fn_p).epsilon(tol<T>()));  // only the unbonded part
+  CHECK(std::abs(r.loads.moment.x) <= T(0.25) * T(4) * Fn_p * Db / T(2) * T(1.0001));  // roller limit (Rc = Rb now)
+  CHECK(r.state.reference_overlap == T(0));
+  r = rig.move(T(0), {});
+  CHECK(r.loads.normal_force == doctest::Approx(Fn_p).epsilon(tol<T>()));
+}
+
+TEST_CASE_TEMPLATE("Modification 1: the three cases of Eq. 14", T, float, double) {
+  const T Db = T(0.29) * T(2) * R0<T>, Hb = T(0.05) * Db;
+  SUBCASE("compressive: no jump of the normal force") {
+    Rig<T> rig;
+    rig.form(Db, Hb);
+    const T Fn_target = T(0.3) * rig.bond.strength.Rnc;  // fn ~ 0.34 < 0.9
+    auto r = rig.move(Fn_target / rig.bond.normal_stiffness, {});
+    const T Fn = r.loads.normal_force;
+    for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(0), {T(1e-9), 0, 0});
+    REQUIRE(r.event.mode == FailureMode::coupled);
+    CHECK(r.loads.normal_force == doctest::Approx(Fn).epsilon(tol<T>()));
+    CHECK(r.state.reference_overlap ==
+          doctest::Approx(rig.k.overlap - Fn / rig.Kn_p()).epsilon(sizeof(T) == 4 ? 1e-4 : 1e-10));
+    // The post-breakage contact follows Fn,p = Kn,p (un - un0) (Eq. 14).
+    r = rig.move(T(1e-9), {});
+    CHECK(r.loads.normal_force == doctest::Approx(Fn + rig.Kn_p() * T(1e-9)).epsilon(sizeof(T) == 4 ? 1e-4 : 1e-10));
+  }
+  SUBCASE("tensile: un0 = -Hb, contact resumes when the gap closes back to Hb") {
+    Rig<T> rig;
+    rig.form(Db, Hb);
+    typename Rig<T>::Law::Result r;
+    for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(-1e-9), {});
+    REQUIRE(r.event.mode == FailureMode::tension);
+    CHECK(r.state.reference_overlap == doctest::Approx(-Hb).epsilon(tol<T>()));
+    CHECK(r.loads.normal_force == T(0));
+    const T gap_now = -rig.k.overlap;
+    r = rig.move(gap_now - Hb - T(1e-9), {});  // gap Hb + 1 nm: still open
+    CHECK(r.loads.normal_force == T(0));
+    r = rig.move(T(2e-9), {});  // gap Hb - 1 nm: the fragments touch
+    CHECK(r.loads.normal_force == doctest::Approx(rig.Kn_p() * 1e-9).epsilon(sizeof(T) == 4 ? 2e-3 : 1e-6));
+  }
+  SUBCASE("crushed (fn > 0.9): un0 = 0, no modification") {
+    Rig<T> rig;
+    rig.form(Db, Hb);
+    typename Rig<T>::Law::Result r;
+    for (int i = 0; i < 1000000 && !r.event.occurred(); ++i) r = rig.move(T(1e-9), {});
+    REQUIRE(r.event.mode == FailureMode::compression);
+    CHECK(r.event.fn >= T(1));
+    CHECK(r.state.reference_overlap == T(0));
+    CHECK(r.loads.normal_force == doctest::Approx(std::max(T(0), rig.Kn_p() * rig.k.overlap)).epsilon(tol<T>()));
+  }
+}
+
+TEST_CASE_TEMPLATE("Modification 2: Rc starts at Rb, shrinks monotonically to beta_c R, never grows back", T, float,
+                   double) {
+  Rig<T> rig;
+  const T Db = T(0.4) * T(2) * R0<T>;  // Rb = 0.4 R > beta_c R = 0.15 R
+  rig.form(Db, T(0));
+  rig.move(T(2e-7), {});
+  typename Rig<T>::Law::Result r;
+  for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(0), {T(2e-10), 0, 0});
+  REQUIRE(r.event.occurred());
+  CHECK(r.state.initial_contact_radius == doctest::Approx(Db / T(2)).epsilon(tol<T>()));
+  const auto radius_now = [&] {
+    const auto k = rig.law.stiffness(rig.s, nullptr, R0<T>, R0<T>);
+    return std::sqrt(k.rolling / (T(0.25) * rig.Kn_p()));
+  };
+  T previous = radius_now();
+  CHECK(previous == doctest::Approx(Db / T(2)).epsilon(1e-4));
+  // Slide back and forth: Rc never increases, and ends at beta_c R.
+  for (int cycle = 0; cycle < 60; ++cycle)
+    for (int i = 0; i < 100; ++i) {
+      rig.move(T(0), {(cycle % 2 ? T(-1) : T(1)) * T(2e-8), 0, 0});
+      const T now = radius_now();
+      CHECK(now <= previous * (T(1) + 4 * test::eps<T>));
+      previous = now;
+    }
+  CHECK(previous == doctest::Approx(rig.Rc()).epsilon(1e-4));
+}
+
+namespace {
+
+// Rodrigues rotation of v by angle |axis_angle| about its direction (test only).
+template <class T>
+Vec3<T> rotate(const Vec3<T>& v, const Vec3<T>& axis_angle) {
+  const long double a = std::sqrt(static_cast<long double>(bondlaw::squared_norm(axis_angle)));
+  if (a == 0) return v;
+  const Vec3<T> e = axis_angle * T(1 / a);
+  const T c = T(std::cos(a)), s = T(std::sin(a));
+  return v * c + bondlaw::cross(e, v) * s + e * (bondlaw::dot(e, v) * (T(1) - c));
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("objectivity: a rigidly spinning loaded pair keeps its loads, turned with the pair", T, float,
+                   double) {
+  for (const Vec3<T> axis : {Vec3<T>{0, 0, 1}, Vec3<T>{1, 0, 0}, Vec3<T>{T(0.48), T(-0.6), T(0.64)}}) {
+    for (bool bonded : {true, false}) {
+      Rig<T> rig;
+      if (bonded) rig.form(T(0.29) * T(2) * R0<T>, T(0));
+      rig.move(T(2e-7), {});
+      // Load it: shear in x, rolling about y, twist about z (the sliding pair slides in x).
+      for (int i = 0; i < 50; ++i) rig.move(T(0), {T(bonded ? 2e-10 : 2e-8), 0, 0}, {0, T(2e-6), T(2e-6)});
+      const auto loaded = rig.move(T(0), {});
+      // Now spin the pair rigidly about `axis` through sphere 1's centre, Omega dt = 1e-3 rad.
+      const T dt = rig.k.dt;
+      const Vec3<T> omega = axis * T(1e-3 / static_cast<double>(dt));
+      Vec3<T> x1{}, x2{0, 0, T(2) * R0<T> - rig.k.overlap};
+      const int steps = 6000;  // 6 rad in total
+      typename Rig<T>::Law::Result r = loaded;
+      for (int i = 1; i <= steps; ++i) {
+        x2 = rotate(Vec3<T>{0, 0, T(2) * R0<T> - T(2e-7)}, omega * (dt * T(i)));
+        const Vec3<T> v1{}, v2 = bondlaw::cross(omega, x2);
+        rig.k = bondlaw::contact_kinematics(x1, v1, omega, R0<T>, x2, v2, omega, R0<T>, dt);
+        r = rig.bonded ? rig.law.step(rig.s, rig.bond, rig.k) : rig.law.step(rig.s, rig.k);
+        rig.s = r.state;
+      }
+      const Vec3<T> total = omega * (dt * T(steps));
+      const Vec3<T> expected_force = rotate(loaded.loads.force, total);
+      const Vec3<T> expected_moment = rotate(loaded.loads.moment, total);
+      const T f_tol = T(sizeof(T) == 4 ? 2e-3 : 1e-5);
+      INFO("axis ", axis.x, " ", axis.y, " ", axis.z, " bonded ", bonded);
+      CHECK(bondlaw::norm(r.loads.force) == doctest::Approx(bondlaw::norm(loaded.loads.force)).epsilon(f_tol));
+      CHECK(bondlaw::norm(r.loads.moment) == doctest::Approx(bondlaw::norm(loaded.loads.moment)).epsilon(f_tol));
+      CHECK(bondlaw::norm(r.loads.force - expected_force) <= f_tol * bondlaw::norm(loaded.loads.force));
+      CHECK(bondlaw::norm(r.loads.moment - expected_moment) <= f_tol * bondlaw::norm(loaded.loads.moment));
+      // The torsional moment keeps its sign (it is stored along the normal).
+      CHECK(r.state.twisting_moment == doctest::Approx(loaded.state.twisting_moment).epsilon(f_tol));
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("a history vector lying along the new normal gives no NaN", T, float, double) {
+  Rig<T> rig;
+  rig.form(T(0.29) * T(2) * R0<T>, T(0));
+  rig.move(T(1e-7), {T(1e-9), 0, 0}, {T(1e-5), 0, 0});
+  rig.k.normal = {1, 0, 0};  // the normal jumps onto the stored vectors
+  rig.k.frame_rotation = {};
+  const auto r = rig.law.step(rig.s, rig.bond, rig.k);
+  for (T v : {r.loads.force.x, r.loads.force.y, r.loads.force.z, r.loads.moment.x, r.loads.moment.y,
+              r.loads.moment.z})
+    CHECK(std::isfinite(v));
+  CHECK(std::abs(r.state.shear_force.x) <= T(1e-6) * bondlaw::norm(rig.s.shear_force) + T(0));
+  rig.k.normal = {0, 0, -1};  // flips
+  const auto flipped = rig.law.step(r.state, rig.bond, rig.k);
+  CHECK(std::isfinite(bondlaw::norm(flipped.loads.force)));
+}
+
+TEST_CASE_TEMPLATE("energy: a closed elastic cycle returns its work; sliding dissipates", T, float, double) {
+  const auto work_of_cycle = [](bool slide) {
+    Rig<T> rig;
+    rig.form(T(0.29) * T(2) * R0<T>, T(0));
+    rig.move(T(2e-7), {});
+    const T amplitude = slide ? T(4e-7) : T(2e-10);
+    long double work = 0;
+    auto previous = rig.move(T(0), {});
+    const int n = 400;
+    for (int i = 1; i <= n; ++i) {
+      const long double phase = 2 * 3.14159265358979323846L * i / n;
+      const long double prev_phase = 2 * 3.14159265358979323846L * (i - 1) / n;
+      const T du = amplitude * T(std::sin(phase) - std::sin(prev_phase));
+      const T dn = T(0.3) * amplitude * T(std::cos(phase) - std::cos(prev_phase));
+      const T dr = T(5e3) * amplitude * T(std::sin(2 * phase) - std::sin(2 * prev_phase));
+      const auto r = rig.move(dn, {du, 0, 0}, {0, dr, dr});
+      // Trapezoidal work of the loads on the imposed motion.
+      work += 0.5L * (static_cast<long double>(previous.loads.force.x) + r.loads.force.x) * du +
+              0.5L * (static_cast<long double>(previous.loads.normal_force) + r.loads.normal_force) * dn +
+              0.5L * (static_cast<long double>(previous.loads.moment.y) + r.loads.moment.y) * dr +
+              0.5L * (static_cast<long double>(previous.loads.moment.z) + r.loads.moment.z) * dr;
+      previous = r;
+    }
+    const long double scale = static_cast<long double>(rig.Kn_p()) * amplitude * amplitude;
+    return work / scale;
+  };
+  const long double elastic = work_of_cycle(false), sliding = work_of_cycle(true);
+  MESSAGE("cycle work / (Kn,p a^2): elastic ", static_cast<double>(elastic), ", sliding ", static_cast<double>(sliding));
+  CHECK(std::fabs(elastic) <= (sizeof(T) == 4 ? 1e-3L : 1e-9L));
+  CHECK(sliding > 1e-3L);
+}
+
+TEST_CASE_TEMPLATE("pair symmetry: swapping the spheres gives equal and opposite loads", T, float, double) {
+  bondlaw::ContactLaw<T> law;
+  const T R1 = T(1e-4), R2 = T(1.6e-4);
+  const auto bond = law.make_bond(R1, R2, T(1e-4), T(0));
+  auto s12 = law.form_bond({}, bond, T(1e-7)), s21 = s12;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec3<T> x1{}, x2{T(0.3e-4), T(-0.2e-4), R1 + R2 - T(1e-7)};
+  x2 = x2 * ((R1 + R2 - T(1e-7)) / bondlaw::norm(x2));
+  for (int i = 0; i < 300; ++i) {
+    const Vec3<T> v1{T(u(rng) * 1e-3), T(u(rng) * 1e-3), T(u(rng) * 1e-3)}, v2{T(u(rng) * 1e-3), T(u(rng) * 1e-3), T(u(rng) * 1e-3)};
+    const Vec3<T> w1{T(u(rng) * 10), T(u(rng) * 10), T(u(rng) * 10)}, w2{T(u(rng) * 10), T(u(rng) * 10), T(u(rng) * 10)};
+    const T dt = T(1e-8);
+    const auto k12 = bondlaw::contact_kinematics(x1, v1, w1, R1, x2, v2, w2, R2, dt);
+    const auto k21 = bondlaw::contact_kinematics(x2, v2, w2, R2, x1, v1, w1, R1, dt);
+    const auto r12 = law.step(s12, bond, k12), r21 = law.step(s21, bond, k21);
+    s12 = r12.state;
+    s21 = r21.state;
+    const T scale = bondlaw::norm(r12.loads.force) + T(1e-30);
+    CHECK(bondlaw::norm(r12.loads.force + r21.loads.force) <= 64 * test::eps<T> * scale);
+    CHECK(bondlaw::norm(r12.loads.moment + r21.loads.moment) <=
+          64 * test::eps<T> * (bondlaw::norm(r12.loads.moment) + T(1e-30)));
+    const auto s1 = bondlaw::sphere_loads(r12.loads, k12), s2 = bondlaw::sphere_loads(r21.loads, k21);
+    CHECK(bondlaw::norm(s1.torque1 - s2.torque2) <= 64 * test::eps<T> * (bondlaw::norm(s1.torque1) + T(1e-30)));
+    x1 += v1 * dt;
+    x2 += v2 * dt;
+  }
+}
+
+TEST_CASE_TEMPLATE("sphere_loads: force balance and torques about each centre", T, float, double) {
+  bondlaw::ContactKinematics<T> k;
+  k.normal = {0, 0, 1};
+  k.radius1 = T(1);
+  k.radius2 = T(2);
+  k.overlap = T(0.2);
+  const bondlaw::ContactLoads<T> loads{{T(1), 0, T(5)}, {0, T(0.5), T(0.25)}, T(5)};
+  const auto s = bondlaw::sphere_loads(loads, k);
+  CHECK(s.force1 == -s.force2);
+  // Sphere 1: contact point at +0.9 z, force -F: torque = 0.9 z x (-x) - M = -0.9 y - M.
+  CHECK(s.torque1.y == doctest::Approx(-0.9 - 0.5));
+  CHECK(s.torque1.z == doctest::Approx(-0.25));
+  // Sphere 2: contact point at -1.9 z from its centre, force +F: torque = -1.9 z x x + M = -1.9 y + M.
+  CHECK(s.torque2.y == doctest::Approx(-1.9 + 0.5));
+  CHECK(s.torque2.z == doctest::Approx(0.25));
+}
