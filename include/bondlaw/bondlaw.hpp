@@ -15,9 +15,11 @@
 //   Section 2.5 post-failure rules      post_failure.hpp
 //   kinematics of one contact          kinematics.hpp
 //   critical time step                 timestep.hpp
+//   many contacts at once (SoA)        batch.hpp
 // Units are SI; normal forces are positive in compression.
 #pragma once
 
+#include "batch.hpp"
 #include "bond.hpp"
 #include "contact.hpp"
 #include "config.hpp"

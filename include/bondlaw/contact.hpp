@@ -148,6 +148,8 @@ class ContactLaw {
   const ParticleParameters<T>& particle() const noexcept { return particle_; }
   const BondMaterial<T>& material() const noexcept { return material_; }
   const FailureFit<T>& fit() const noexcept { return fit_; }
+  const PostFailureParameters<T>& post_failure() const noexcept { return post_failure_; }
+  const ContactShrink& contact_shrink() const noexcept { return shrink_; }
 
   // Once per bond: all constants from geometry (sphere radii, bond diameter Db,
   // gap Hb; Hb = 0 makes a parallel bond) and material. Throws

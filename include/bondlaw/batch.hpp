@@ -1,0 +1,383 @@
+// The batched path: one call steps many contacts stored as structure of
+// arrays (SoA), so that the compiler vectorizes the common case across
+// contacts. Results equal those of ContactLaw::step to a few ulps (tested).
+//
+// Two passes. Pass 1, branch-free and vectorizable, advances every contact
+// whose bond (if any) the tabulated envelope bounds prove intact; it leaves
+// untouched, and flags, each bonded contact that might break. Pass 2 runs the
+// scalar step on the flagged contacts (exact failure check, breakage, events).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "contact.hpp"
+
+namespace bondlaw {
+
+// Views over structure-of-arrays buffers the host owns: one pointer per
+// component, no copies. A disabled feature's pointers may be null. Unbonded
+// contacts keep zero bond constants. The owning containers below
+// (ContactArrays, KinematicsArrays, LoadArrays) hand out such views.
+template <class T, Features F = full_model>
+struct ContactView {
+  using State = ContactState<T, F>;
+  using Bond = BondConstants<T, F>;
+  static constexpr std::uint8_t serial_flag = 1, breakable_flag = 2;
+
+  std::size_t size = 0;
+  // State components.
+  T* shear_force[3]{};
+  T* rolling_moment[3]{};
+  T* twisting_moment{};
+  T* bond_shear_force[3]{};
+  T* bond_rolling_moment[3]{};
+  T* bond_twisting_moment{};
+  T* reference_overlap{};
+  T* slip{};
+  T* initial_contact_radius{};
+  std::uint8_t* bond_state{};
+  // Bond constants.
+  T* normal_stiffness{};
+  T* shear_stiffness{};
+  T* rolling_stiffness{};
+  T* twisting_stiffness{};
+  T* compressive_strength{};
+  T* tensile_strength{};
+  T* inv_normal_range{};
+  T* inv_moment_range{};
+  T* bond_radius{};
+  std::uint8_t* bond_flags{};  // serial_flag | breakable_flag
+
+  // Contacts [begin, begin + count) of this view.
+  ContactView slice(std::size_t begin, std::size_t count) const noexcept {
+    ContactView v = *this;
+    v.size = count;
+    const auto shift = [begin](auto*& ptr) {
+      if (ptr) ptr += begin;
+    };
+    for (int c = 0; c < 3; ++c) {
+      shift(v.shear_force[c]);
+      shift(v.rolling_moment[c]);
+      shift(v.bond_shear_force[c]);
+      shift(v.bond_rolling_moment[c]);
+    }
+    for (T** ptr : {&v.twisting_moment, &v.bond_twisting_moment, &v.reference_overlap, &v.slip,
+                    &v.initial_contact_radius, &v.normal_stiffness, &v.shear_stiffness, &v.rolling_stiffness,
+                    &v.twisting_stiffness, &v.compressive_strength, &v.tensile_strength, &v.inv_normal_range,
+                    &v.inv_moment_range, &v.bond_radius})
+      shift(*ptr);
+    shift(v.bond_state);
+    shift(v.bond_flags);
+    return v;
+  }
+
+  State state(std::size_t i) const noexcept {
+    State s;
+    s.shear_force = {shear_force[0][i], shear_force[1][i], shear_force[2][i]};
+    if constexpr (F.rolling) s.rolling_moment = {rolling_moment[0][i], rolling_moment[1][i], rolling_moment[2][i]};
+    if constexpr (F.twisting) s.twisting_moment = twisting_moment[i];
+    if constexpr (F.bonds) {
+      s.bond_shear_force = {bond_shear_force[0][i], bond_shear_force[1][i], bond_shear_force[2][i]};
+      if constexpr (F.rolling)
+        s.bond_rolling_moment = {bond_rolling_moment[0][i], bond_rolling_moment[1][i], bond_rolling_moment[2][i]};
+      if constexpr (F.twisting) s.bond_twisting_moment = bond_twisting_moment[i];
+      s.reference_overlap = reference_overlap[i];
+      s.bond = static_cast<BondState>(bond_state[i]);
+    }
+    if constexpr (F.modification2) {
+      s.slip = slip[i];
+      s.initial_contact_radius = initial_contact_radius[i];
+    }
+    return s;
+  }
+
+  void set_state(std::size_t i, const State& s) const noexcept {
+    store(shear_force, i, s.shear_force);
+    if constexpr (F.rolling) store(rolling_moment, i, s.rolling_moment);
+    if constexpr (F.twisting) twisting_moment[i] = s.twisting_moment;
+    if constexpr (F.bonds) {
+      store(bond_shear_force, i, s.bond_shear_force);
+      if constexpr (F.rolling) store(bond_rolling_moment, i, s.bond_rolling_moment);
+      if constexpr (F.twisting) bond_twisting_moment[i] = s.bond_twisting_moment;
+      reference_overlap[i] = s.reference_overlap;
+      bond_state[i] = static_cast<std::uint8_t>(s.bond);
+    }
+    if constexpr (F.modification2) {
+      slip[i] = s.slip;
+      initial_contact_radius[i] = s.initial_contact_radius;
+    }
+  }
+
+  Bond bond(std::size_t i) const noexcept
+    requires(F.bonds)
+  {
+    Bond b;
+    b.normal_stiffness = normal_stiffness[i];
+    b.shear_stiffness = shear_stiffness[i];
+    if constexpr (F.rolling) b.rolling_stiffness = rolling_stiffness[i];
+    if constexpr (F.twisting) b.twisting_stiffness = twisting_stiffness[i];
+    b.strength = {compressive_strength[i], tensile_strength[i], inv_normal_range[i], inv_moment_range[i]};
+    if constexpr (F.modification2) b.radius = bond_radius[i];
+    b.type = (bond_flags[i] & serial_flag) ? BondType::serial : BondType::parallel;
+    b.breakable = (bond_flags[i] & breakable_flag) != 0;
+    return b;
+  }
+
+  void set_bond(std::size_t i, const Bond& b) const noexcept
+    requires(F.bonds)
+  {
+    normal_stiffness[i] = b.normal_stiffness;
+    shear_stiffness[i] = b.shear_stiffness;
+    if constexpr (F.rolling) rolling_stiffness[i] = b.rolling_stiffness;
+    if constexpr (F.twisting) twisting_stiffness[i] = b.twisting_stiffness;
+    compressive_strength[i] = b.strength.Rnc;
+    tensile_strength[i] = b.strength.Rnt;
+    inv_normal_range[i] = b.strength.inv_normal_range;
+    inv_moment_range[i] = b.strength.inv_moment_range;
+    if constexpr (F.modification2) bond_radius[i] = b.radius;
+    bond_flags[i] = static_cast<std::uint8_t>((b.type == BondType::serial ? serial_flag : 0) |
+                                              (b.breakable ? breakable_flag : 0));
+  }
+
+  static void store(T* const (&a)[3], std::size_t i, const Vec3<T>& v) noexcept {
+    a[0][i] = v.x;
+    a[1][i] = v.y;
+    a[2][i] = v.z;
+  }
+};
+
+// SoA kinematics (same meaning as ContactKinematics; one dt for the batch).
+template <class T>
+struct KinematicsView {
+  std::size_t size = 0;
+  const T* normal[3]{};
+  const T* overlap{};
+  const T* contact_velocity[3]{};
+  const T* relative_angular_velocity[3]{};
+  const T* frame_rotation[3]{};
+  const T* radius1{};
+  const T* radius2{};
+  T dt{};
+
+  KinematicsView slice(std::size_t begin, std::size_t count) const noexcept {
+    KinematicsView v = *this;
+    v.size = count;
+    for (int c = 0; c < 3; ++c) {
+      v.normal[c] += begin;
+      v.contact_velocity[c] += begin;
+      v.relative_angular_velocity[c] += begin;
+      v.frame_rotation[c] += begin;
+    }
+    v.overlap += begin;
+    v.radius1 += begin;
+    v.radius2 += begin;
+    return v;
+  }
+
+  ContactKinematics<T> get(std::size_t i) const noexcept {
+    ContactKinematics<T> k;
+    k.normal = {normal[0][i], normal[1][i], normal[2][i]};
+    k.overlap = overlap[i];
+    k.contact_velocity = {contact_velocity[0][i], contact_velocity[1][i], contact_velocity[2][i]};
+    k.relative_angular_velocity = {relative_angular_velocity[0][i], relative_angular_velocity[1][i],
+                                   relative_angular_velocity[2][i]};
+    k.frame_rotation = {frame_rotation[0][i], frame_rotation[1][i], frame_rotation[2][i]};
+    k.radius1 = radius1[i];
+    k.radius2 = radius2[i];
+    k.dt = dt;
+    return k;
+  }
+};
+
+// SoA loads (same meaning as ContactLoads).
+template <class T>
+struct LoadsView {
+  std::size_t size = 0;
+  T* force[3]{};
+  T* moment[3]{};
+  T* normal_force{};
+
+  LoadsView slice(std::size_t begin, std::size_t count) const noexcept {
+    LoadsView v = *this;
+    v.size = count;
+    for (int c = 0; c < 3; ++c) {
+      v.force[c] += begin;
+      v.moment[c] += begin;
+    }
+    v.normal_force += begin;
+    return v;
+  }
+  void set(std::size_t i, const ContactLoads<T>& l) const noexcept {
+    force[0][i] = l.force.x;
+    force[1][i] = l.force.y;
+    force[2][i] = l.force.z;
+    moment[0][i] = l.moment.x;
+    moment[1][i] = l.moment.y;
+    moment[2][i] = l.moment.z;
+    normal_force[i] = l.normal_force;
+  }
+  ContactLoads<T> get(std::size_t i) const noexcept {
+    return {{force[0][i], force[1][i], force[2][i]}, {moment[0][i], moment[1][i], moment[2][i]}, normal_force[i]};
+  }
+};
+
+// Owning SoA storage of states and bond constants (only enabled components
+// are allocated).
+template <class T, Features F = full_model>
+class ContactArrays {
+ public:
+  explicit ContactArrays(std::size_t count = 0) { resize(count); }
+  std::size_t size() const noexcept { return size_; }
+
+  void resize(std::size_t count) {
+    size_ = count;
+    const auto on = [count](bool enabled) { return enabled ? count : std::size_t(0); };
+    const std::size_t b = on(F.bonds);
+    const std::size_t sizes[components] = {count, count, count, on(F.rolling), on(F.rolling), on(F.rolling),
+                                           on(F.twisting), b, b, b, on(F.bonds && F.rolling),
+                                           on(F.bonds && F.rolling), on(F.bonds && F.rolling),
+                                           on(F.bonds && F.twisting), b, on(F.modification2), on(F.modification2),
+                                           b, b, on(F.bonds && F.rolling), on(F.bonds && F.twisting), b, b, b, b,
+                                           on(F.modification2)};
+    for (int c = 0; c < components; ++c) data_[c].assign(sizes[c], T(0));
+    bond_state_.assign(b, 0);
+    bond_flags_.assign(b, 0);
+  }
+
+  ContactView<T, F> view() noexcept {
+    ContactView<T, F> v;
+    v.size = size_;
+    int c = 0;
+    const auto next = [&]() { T* p = data_[c].empty() ? nullptr : data_[c].data(); ++c; return p; };
+    for (auto& ptr : v.shear_force) ptr = next();
+    for (auto& ptr : v.rolling_moment) ptr = next();
+    v.twisting_moment = next();
+    for (auto& ptr : v.bond_shear_force) ptr = next();
+    for (auto& ptr : v.bond_rolling_moment) ptr = next();
+    v.bond_twisting_moment = next();
+    v.reference_overlap = next();
+    v.slip = next();
+    v.initial_contact_radius = next();
+    v.normal_stiffness = next();
+    v.shear_stiffness = next();
+    v.rolling_stiffness = next();
+    v.twisting_stiffness = next();
+    v.compressive_strength = next();
+    v.tensile_strength = next();
+    v.inv_normal_range = next();
+    v.inv_moment_range = next();
+    v.bond_radius = next();
+    v.bond_state = bond_state_.empty() ? nullptr : bond_state_.data();
+    v.bond_flags = bond_flags_.empty() ? nullptr : bond_flags_.data();
+    return v;
+  }
+
+  ContactState<T, F> state(std::size_t i) noexcept { return view().state(i); }
+  void set_state(std::size_t i, const ContactState<T, F>& s) noexcept { view().set_state(i, s); }
+  BondConstants<T, F> bond(std::size_t i) noexcept
+    requires(F.bonds)
+  {
+    return view().bond(i);
+  }
+  void set_bond(std::size_t i, const BondConstants<T, F>& b) noexcept
+    requires(F.bonds)
+  {
+    view().set_bond(i, b);
+  }
+
+ private:
+  static constexpr int components = 26;
+  std::size_t size_ = 0;
+  std::vector<T> data_[components];
+  std::vector<std::uint8_t> bond_state_, bond_flags_;
+};
+
+template <class T>
+class KinematicsArrays {
+ public:
+  T dt{};
+
+  explicit KinematicsArrays(std::size_t count = 0) { resize(count); }
+  void resize(std::size_t count) {
+    for (auto& d : data_) d.assign(count, T(0));
+  }
+  std::size_t size() const noexcept { return data_[0].size(); }
+
+  KinematicsView<T> view() const noexcept {
+    KinematicsView<T> v;
+    v.size = size();
+    v.dt = dt;
+    int c = 0;
+    for (auto& ptr : v.normal) ptr = data_[c++].data();
+    v.overlap = data_[c++].data();
+    for (auto& ptr : v.contact_velocity) ptr = data_[c++].data();
+    for (auto& ptr : v.relative_angular_velocity) ptr = data_[c++].data();
+    for (auto& ptr : v.frame_rotation) ptr = data_[c++].data();
+    v.radius1 = data_[c++].data();
+    v.radius2 = data_[c++].data();
+    return v;
+  }
+
+  ContactKinematics<T> get(std::size_t i) const noexcept { return view().get(i); }
+  void set(std::size_t i, const ContactKinematics<T>& k) noexcept {
+    const T values[components] = {k.normal.x, k.normal.y, k.normal.z, k.overlap,
+                                  k.contact_velocity.x, k.contact_velocity.y, k.contact_velocity.z,
+                                  k.relative_angular_velocity.x, k.relative_angular_velocity.y,
+                                  k.relative_angular_velocity.z, k.frame_rotation.x, k.frame_rotation.y,
+                                  k.frame_rotation.z, k.radius1, k.radius2};
+    for (int c = 0; c < components; ++c) data_[c][i] = values[c];
+    dt = k.dt;
+  }
+
+ private:
+  static constexpr int components = 15;
+  std::vector<T> data_[components];
+};
+
+template <class T>
+class LoadArrays {
+ public:
+  explicit LoadArrays(std::size_t count = 0) { resize(count); }
+  void resize(std::size_t count) {
+    for (auto& d : data_) d.assign(count, T(0));
+  }
+  std::size_t size() const noexcept { return data_[0].size(); }
+
+  LoadsView<T> view() noexcept {
+    LoadsView<T> v;
+    v.size = size();
+    for (int c = 0; c < 3; ++c) {
+      v.force[c] = data_[c].data();
+      v.moment[c] = data_[3 + c].data();
+    }
+    v.normal_force = data_[6].data();
+    return v;
+  }
+  ContactLoads<T> get(std::size_t i) noexcept { return view().get(i); }
+  void set(std::size_t i, const ContactLoads<T>& l) noexcept { view().set(i, l); }
+
+ private:
+  std::vector<T> data_[7];
+};
+
+struct NoBreakageHandler {
+  template <class Event>
+  void operator()(std::size_t, const Event&) const noexcept {}
+};
+
+// Steps contacts [0, c.size) once; k and out must hold as many. `flags` is
+// scratch space of one byte per contact. `on_breakage(index, event)` is called
+// for each bond that breaks (from pass 2, in index order). Returns the number
+// of contacts stepped by the scalar pass.
+template <class T, Features F, class Shrink, class OnBreakage = NoBreakageHandler>
+std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
+                       const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage = OnBreakage{}) noexcept;
+
+}  // namespace bondlaw
+
+#include "batch_kernel.hpp"

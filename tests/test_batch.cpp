@@ -1,0 +1,115 @@
+// The batched SoA path gives the scalar step's results (a few ulps) on a
+// mixture of unbonded, parallel and serial contacts, some of them breaking.
+#include <doctest/doctest.h>
+
+#include <bondlaw/bondlaw.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "test_support.hpp"
+
+using bondlaw::Vec3;
+
+namespace {
+
+template <class T>
+T close_enough(const Vec3<T>& a, const Vec3<T>& b, T scale) {
+  return bondlaw::norm(a - b) <= 16 * test::eps<T> * scale;
+}
+
+template <class T, bondlaw::Features F>
+void compare_paths() {
+  using Law = bondlaw::ContactLaw<T, F>;
+  const Law law;
+  const std::size_t n = 3000;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  bondlaw::ContactArrays<T, F> arrays(n);
+  std::vector<typename Law::State> states(n);
+  std::vector<typename Law::Bond> bonds(n);
+  std::vector<T> overlap(n), load_scale(n);
+  const T R = T(1e-4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double kind = u(rng);
+    overlap[i] = T(1e-7 * u(rng));
+    load_scale[i] = T(std::pow(10.0, 3 * u(rng) - 1));  // some bonds break within the run, most do not
+    if constexpr (F.bonds) {
+      if (kind >= 0.3) {
+        const T Db = T((0.15 + 0.3 * u(rng)) * 2e-4);
+        const bool serial = F.serial && kind > 0.65;
+        const T Hb = serial ? T(0.05 * u(rng)) * Db : T(0);
+        bonds[i] = law.make_bond(R, R, Db, Hb, u(rng) > 0.05);
+        if (serial) overlap[i] = -Hb;
+        states[i] = law.form_bond({}, bonds[i], overlap[i]);
+        arrays.set_bond(i, bonds[i]);
+      }
+    }
+    (void)kind;
+    arrays.set_state(i, states[i]);
+  }
+  bondlaw::KinematicsArrays<T> kin(n);
+  bondlaw::LoadArrays<T> loads(n);
+  std::vector<std::uint8_t> flags(n);
+  kin.dt = T(2e-8);
+  std::size_t scalar_breaks = 0, batch_breaks = 0, flagged = 0;
+  for (int step = 0; step < 300; ++step) {
+    for (std::size_t i = 0; i < n; ++i) {
+      bondlaw::ContactKinematics<T> k;
+      const double a = u(rng) * 6.283185, b = std::acos(2 * u(rng) - 1);
+      k.normal = {T(std::sin(b) * std::cos(a) * 0.01), T(std::sin(b) * std::sin(a) * 0.01), T(1)};
+      k.normal = k.normal * (T(1) / bondlaw::norm(k.normal));
+      overlap[i] += T(2e-10 * (u(rng) - 0.5));
+      k.overlap = overlap[i];
+      const T g = load_scale[i];
+      k.contact_velocity = {T(0.05 * (u(rng) - 0.3)) * g, T(0.05 * (u(rng) - 0.5)) * g, T(0.01 * (u(rng) - 0.5))};
+      k.relative_angular_velocity = {T(300 * (u(rng) - 0.3)) * g, T(300 * (u(rng) - 0.5)) * g,
+                                     T(300 * (u(rng) - 0.4)) * g};
+      k.frame_rotation = {T(1e-4 * (u(rng) - 0.5)), T(1e-4 * (u(rng) - 0.5)), T(1e-4 * (u(rng) - 0.5))};
+      k.radius1 = k.radius2 = R;
+      k.dt = kin.dt;
+      kin.set(i, k);
+      typename Law::Result r;
+      if constexpr (F.bonds) r = law.step(states[i], bonds[i], k);
+      else r = law.step(states[i], k);
+      states[i] = r.state;
+      scalar_breaks += r.event.occurred();
+      // Reference loads of this step, kept for the comparison below.
+      if (step == 299 || i % 97 == 0) loads.set(i, r.loads);
+    }
+    bondlaw::LoadArrays<T> batch_loads(n);
+    flagged += bondlaw::step_batch(law, arrays.view(), kin.view(), batch_loads.view(), flags.data(),
+                                   [&](std::size_t, const auto& e) { batch_breaks += e.occurred(); });
+    for (std::size_t i = 0; i < n; i += (step == 299 ? 1 : 97)) {
+      const auto a = batch_loads.get(i), b = loads.get(i);
+      const T scale = bondlaw::norm(b.force) + T(1e-30);
+      INFO("contact ", i, " step ", step);
+      REQUIRE(close_enough(a.force, b.force, scale));
+      REQUIRE(close_enough(a.moment, b.moment, bondlaw::norm(b.moment) + T(1e-30)));
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto a = arrays.state(i);
+    const auto& b = states[i];
+    INFO("contact ", i);
+    CHECK(close_enough(a.shear_force, b.shear_force, bondlaw::norm(b.shear_force) + T(1e-30)));
+    if constexpr (F.bonds) {
+      CHECK(a.bond == b.bond);
+      CHECK(close_enough(a.bond_shear_force, b.bond_shear_force, bondlaw::norm(b.bond_shear_force) + T(1e-30)));
+    }
+  }
+  MESSAGE("breakages scalar ", scalar_breaks, " batched ", batch_breaks, "; contact-steps sent to pass 2: ", flagged);
+  CHECK(scalar_breaks == batch_breaks);
+  if constexpr (F.bonds) CHECK(scalar_breaks > 10);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("batched path equals the scalar step, full model", T, float, double) {
+  compare_paths<T, bondlaw::full_model>();
+}
+
+TEST_CASE_TEMPLATE("batched path equals the scalar step, minimal bonded and unbonded-only models", T, float, double) {
+  compare_paths<T, bondlaw::minimal_bonded>();
+  compare_paths<T, bondlaw::unbonded_only>();
+}
