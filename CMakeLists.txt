@@ -29,7 +29,7 @@ target_link_libraries(bondlaw INTERFACE Eigen3::Eigen)
 
 # Flags for the project's own programs (never exported to consumers).
 add_library(bondlaw_project_flags INTERFACE)
-target_compile_options(bondlaw_project_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+target_compile_options(bondlaw_project_flags INTERFACE -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
 if(BONDLAW_SANITIZE)
   target_compile_options(bondlaw_project_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all

@@ -1,9 +1,15 @@
 find_package(benchmark REQUIRED)
-add_executable(bondlaw_bench bench_formulas.cpp)
+add_executable(bondlaw_bench bench_formulas.cpp bench_step.cpp)
 target_link_libraries(bondlaw_bench PRIVATE bondlaw::bondlaw benchmark::benchmark benchmark::benchmark_main
                       bondlaw_project_flags)
-target_compile_options(bondlaw_bench PRIVATE -march=x86-64-v2)
+set(BONDLAW_BENCH_ARCH "native" CACHE STRING "-march for bondlaw_bench (native: this machine's vector units)")
+target_compile_options(bondlaw_bench PRIVATE -march=${BONDLAW_BENCH_ARCH})
+# Instruction counts need code valgrind can run: no AVX-512.
+add_executable(step_instructions step_instructions.cpp)
+target_link_libraries(step_instructions PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+target_compile_options(step_instructions PRIVATE -march=x86-64-v3)
+
 if(BONDLAW_BUILD_TESTS)
   # Proves the benchmarks run (one short repetition); timings come from bondlaw_bench itself.
-  add_test(NAME bench_smoke COMMAND bondlaw_bench --benchmark_min_time=0.001)
+  add_test(NAME bench_smoke COMMAND bondlaw_bench --benchmark_min_time=0.001 --benchmark_filter=/1000$|formulas)
 endif()

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "batch.hpp"
@@ -27,86 +28,155 @@ BONDLAW_HOST_DEVICE inline Vec3<T> select(bool c, const Vec3<T>& a, const Vec3<T
 }
 
 template <class P>
-inline auto load3(P* const (&a)[3], std::size_t i) noexcept {
+BONDLAW_INLINE auto load3(P* __restrict x, P* __restrict y, P* __restrict z, std::size_t i) noexcept {
   using T = std::remove_const_t<P>;
-  return Vec3<T>{a[0][i], a[1][i], a[2][i]};
+  return Vec3<T>{x[i], y[i], z[i]};
 }
 
 template <class T>
-inline void store3(T* const (&a)[3], std::size_t i, const Vec3<T>& v) noexcept {
-  a[0][i] = v.x;
-  a[1][i] = v.y;
-  a[2][i] = v.z;
+BONDLAW_INLINE void store3(T* __restrict x, T* __restrict y, T* __restrict z, std::size_t i, const Vec3<T>& v) noexcept {
+  x[i] = v.x;
+  y[i] = v.y;
+  z[i] = v.z;
 }
 
-}  // namespace detail
+// limit_magnitude without a branch (the vectorizer will not speculate a
+// division): the scale is min(1, limit / |v|), so an elastic v passes unchanged.
+template <class T>
+BONDLAW_INLINE Vec3<T> limit_magnitude_select(const Vec3<T>& v, T limit) noexcept {
+  const T inv = T(1) / std::sqrt(std::max(squared_norm(v), std::numeric_limits<T>::min()));
+  return v * std::min(T(1), limit * inv);
+}
 
-template <class T, Features F, class Shrink, class OnBreakage>
-std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
-                       const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage) noexcept {
+// Pass 1, a function of its own so that its vectorization does not depend on
+// where step_batch is called from. Every array pointer is a __restrict local:
+// the loop then needs no alias checks between its ~30 arrays.
+template <class T, Features F, class Shrink>
+BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+                                       const KinematicsView<T>& k, const LoadsView<T>& out,
+                                       std::uint8_t* flags) noexcept {
   const std::size_t n = c.size;
-  const auto& p = law.particle().values();
+  T* __restrict c_shear_force0 = c.shear_force[0];
+  T* __restrict c_shear_force1 = c.shear_force[1];
+  T* __restrict c_shear_force2 = c.shear_force[2];
+  T* __restrict c_rolling_moment0 = c.rolling_moment[0];
+  T* __restrict c_rolling_moment1 = c.rolling_moment[1];
+  T* __restrict c_rolling_moment2 = c.rolling_moment[2];
+  T* __restrict c_bond_shear_force0 = c.bond_shear_force[0];
+  T* __restrict c_bond_shear_force1 = c.bond_shear_force[1];
+  T* __restrict c_bond_shear_force2 = c.bond_shear_force[2];
+  T* __restrict c_bond_rolling_moment0 = c.bond_rolling_moment[0];
+  T* __restrict c_bond_rolling_moment1 = c.bond_rolling_moment[1];
+  T* __restrict c_bond_rolling_moment2 = c.bond_rolling_moment[2];
+  T* __restrict c_twisting_moment = c.twisting_moment;
+  T* __restrict c_bond_twisting_moment = c.bond_twisting_moment;
+  T* __restrict c_reference_overlap = c.reference_overlap;
+  T* __restrict c_slip = c.slip;
+  T* __restrict c_initial_contact_radius = c.initial_contact_radius;
+  T* __restrict c_normal_stiffness = c.normal_stiffness;
+  T* __restrict c_shear_stiffness = c.shear_stiffness;
+  T* __restrict c_rolling_stiffness = c.rolling_stiffness;
+  T* __restrict c_twisting_stiffness = c.twisting_stiffness;
+  T* __restrict c_tensile_strength = c.tensile_strength;
+  T* __restrict c_inv_normal_range = c.inv_normal_range;
+  T* __restrict c_inv_moment_range = c.inv_moment_range;
+  std::uint8_t* __restrict c_bond_state = c.bond_state;
+  std::uint8_t* __restrict c_bond_flags = c.bond_flags;
+  const T* __restrict k_normal0 = k.normal[0];
+  const T* __restrict k_normal1 = k.normal[1];
+  const T* __restrict k_normal2 = k.normal[2];
+  const T* __restrict k_contact_velocity0 = k.contact_velocity[0];
+  const T* __restrict k_contact_velocity1 = k.contact_velocity[1];
+  const T* __restrict k_contact_velocity2 = k.contact_velocity[2];
+  const T* __restrict k_relative_angular_velocity0 = k.relative_angular_velocity[0];
+  const T* __restrict k_relative_angular_velocity1 = k.relative_angular_velocity[1];
+  const T* __restrict k_relative_angular_velocity2 = k.relative_angular_velocity[2];
+  const T* __restrict k_frame_rotation0 = k.frame_rotation[0];
+  const T* __restrict k_frame_rotation1 = k.frame_rotation[1];
+  const T* __restrict k_frame_rotation2 = k.frame_rotation[2];
+  const T* __restrict k_overlap = k.overlap;
+  const T* __restrict k_radius1 = k.radius1;
+  const T* __restrict k_radius2 = k.radius2;
+  T* __restrict o_force0 = out.force[0];
+  T* __restrict o_force1 = out.force[1];
+  T* __restrict o_force2 = out.force[2];
+  T* __restrict o_moment0 = out.moment[0];
+  T* __restrict o_moment1 = out.moment[1];
+  T* __restrict o_moment2 = out.moment[2];
+  T* __restrict o_normal_force = out.normal_force;
+  // Parameters by value: a load through a reference inside the loop could
+  // alias the stores, which stops the vectorizer.
+  const auto p = law.particle().values();
   const FailureFit<T>& fit = law.fit();
-  const Shrink& shrink = law.contact_shrink();
+  const Shrink shrink = law.contact_shrink();
   [[maybe_unused]] const T* bound_s = fit.inverse_squared_lower_bounds(0);
   [[maybe_unused]] const T* bound_r = fit.inverse_squared_lower_bounds(1);
   [[maybe_unused]] const T* bound_t = fit.inverse_squared_lower_bounds(2);
   const T dt = k.dt;
   std::uint8_t* __restrict flag = flags;
 
-  // Pass 1: every contact that cannot break this step.
+  // Pass 1: every contact that cannot break this step; the loop vectorizes.
   BONDLAW_VECTORIZE
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3<T> nrm = detail::load3(k.normal, i);
-    const T un = k.overlap[i];
-    const Vec3<T> vc = detail::load3(k.contact_velocity, i);
-    const Vec3<T> w = detail::load3(k.relative_angular_velocity, i);
-    const detail::FrameUpdate<T> turn(detail::load3(k.frame_rotation, i), nrm);
+    const Vec3<T> nrm = detail::load3(k_normal0, k_normal1, k_normal2, i);
+    const T un = k_overlap[i];
+    const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
+    const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
+    const Vec3<T> half_rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i) * T(0.5);
+    const T gain = detail::frame_gain(half_rotation);
+    const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, nrm); };
 
-    const Vec3<T> Fs_old = detail::load3(c.shear_force, i);
+    const Vec3<T> Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
     const Vec3<T> Fs_turned = turn(Fs_old);
     const Vec3<T> shear_increment = (vc - nrm * dot(vc, nrm)) * dt;
     const T twist_rate = dot(w, nrm);
     [[maybe_unused]] const Vec3<T> roll_increment = (w - nrm * twist_rate) * dt;
     [[maybe_unused]] const T twist_increment = twist_rate * dt;
-    const T R = harmonic_mean_radius(k.radius1[i], k.radius2[i]);
+    const T R = harmonic_mean_radius(k_radius1[i], k_radius2[i]);
     const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
 
+    // Every load is unconditional: a load under a condition blocks if-conversion.
     bool bonded = false, serial = false, parallel = false;
     T un0 = T(0);
+    [[maybe_unused]] T reference = T(0);
     if constexpr (F.bonds) {
-      const std::uint8_t st = c.bond_state[i];
+      const std::uint8_t st = c_bond_state[i];
       bonded = st != 0;
       serial = st == static_cast<std::uint8_t>(BondState::serial);
       parallel = st == static_cast<std::uint8_t>(BondState::parallel);
-      un0 = bonded ? T(0) : c.reference_overlap[i];
+      reference = c_reference_overlap[i];
+      un0 = bonded ? T(0) : reference;
     }
 
     // Unbonded contact (Table 1).
     const T Fn_p = std::max(T(0), Kn_p * (un - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-    const Vec3<T> Fs_p = detail::limit_magnitude(Fs_turned + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
+    const Vec3<T> Fs_p =
+        detail::limit_magnitude_select(Fs_turned + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
     Vec3<T> force = nrm * Fn_p + Fs_p;
     Vec3<T> moment{};
     T normal_force = Fn_p;
-    [[maybe_unused]] Vec3<T> Mr_p{};
-    [[maybe_unused]] T Mt_p{}, slip_new{};
+    [[maybe_unused]] Vec3<T> Mr_p{}, Mr_old{};
+    [[maybe_unused]] T Mt_p{}, Mt_old{}, slip_old{}, slip_new{};
+    if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
+    if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
+    if constexpr (F.modification2) slip_old = c_slip[i];
     if constexpr (F.rolling || F.twisting) {
       T Rc = contact_radius(p.contact_size_factor, R);
       if constexpr (F.modification2) {
-        const T Rc0 = c.initial_contact_radius[i];
+        const T Rc0 = c_initial_contact_radius[i];
         const bool wearing = Rc0 > T(0);
-        slip_new = wearing ? c.slip[i] + norm(shear_increment) : c.slip[i];
+        const T slid = slip_old + norm(shear_increment);
+        slip_new = wearing ? slid : slip_old;
         Rc = wearing ? std::max(Rc, shrink(Rc0, Rc, slip_new)) : Rc;
       }
       if constexpr (F.rolling) {
-        Mr_p = detail::limit_magnitude(turn(detail::load3(c.rolling_moment, i)) +
-                                           roll_increment * particle_rolling_stiffness(Kn_p, Rc),
-                                       rolling_limit(p.crushing_factor, Fn_p, Rc));
+        Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+                                              rolling_limit(p.crushing_factor, Fn_p, Rc));
         moment = Mr_p;
       }
       if constexpr (F.twisting) {
-        Mt_p = detail::limit_value(c.twisting_moment[i] + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+        Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
                                    twisting_limit(p.friction, Fn_p, Rc));
         moment += nrm * Mt_p;
       }
@@ -115,61 +185,72 @@ std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T,
     bool must_check = false;
     if constexpr (F.bonds) {
       // Bond springs: Table 2 (parallel) or the series springs (serial), same form.
-      const T Fn_b = c.normal_stiffness[i] * (un - c.reference_overlap[i]);
-      const Vec3<T> Fsb = turn(detail::load3(c.bond_shear_force, i)) + shear_increment * c.shear_stiffness[i];
+      const T Fn_b = c_normal_stiffness[i] * (un - reference);
+      const Vec3<T> Fsb_old = detail::load3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i);
+      const Vec3<T> Fsb = turn(Fsb_old) + shear_increment * c_shear_stiffness[i];
       Vec3<T> bond_moment{};
       T Mr2 = T(0), Mt2 = T(0);
-      [[maybe_unused]] Vec3<T> Mrb{};
-      [[maybe_unused]] T Mtb{};
+      [[maybe_unused]] Vec3<T> Mrb{}, Mrb_old{};
+      [[maybe_unused]] T Mtb{}, Mtb_old{};
       if constexpr (F.rolling) {
-        Mrb = turn(detail::load3(c.bond_rolling_moment, i)) + roll_increment * c.rolling_stiffness[i];
+        Mrb_old = detail::load3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i);
+        Mrb = turn(Mrb_old) + roll_increment * c_rolling_stiffness[i];
         bond_moment = Mrb;
         Mr2 = squared_norm(Mrb);
       }
       if constexpr (F.twisting) {
-        Mtb = c.bond_twisting_moment[i] + twist_increment * c.twisting_stiffness[i];
+        Mtb_old = c_bond_twisting_moment[i];
+        Mtb = Mtb_old + twist_increment * c_twisting_stiffness[i];
         bond_moment += nrm * Mtb;
         Mt2 = Mtb * Mtb;
       }
       // check_failure's fast bound, branch-free; anything it cannot prove goes to pass 2.
-      const T inv_range = c.inv_normal_range[i], inv_moment = c.inv_moment_range[i];
-      const T fn = (Fn_b + c.tensile_strength[i]) * inv_range;
+      const T inv_range = c_inv_normal_range[i], inv_moment = c_inv_moment_range[i];
+      const T fn = (Fn_b + c_tensile_strength[i]) * inv_range;
       const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
       const int bin = FailureFit<T>::bin_of(fn_clamped);
       const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
       T upper = squared_norm(Fsb) * nr2 * bound_s[bin];
       if constexpr (F.rolling) upper += Mr2 * mr2 * bound_r[bin];
       if constexpr (F.twisting) upper += Mt2 * mr2 * bound_t[bin];
-      const bool proven = fn > T(0) && fn < T(1) && upper < T(1);
-      const bool breakable = (c.bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
-      must_check = bonded && breakable && !proven;
+      const bool proven = (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
+      const bool breakable = (c_bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
+      must_check = bonded & breakable & !proven;
 
       const Vec3<T> bond_force = nrm * Fn_b + Fsb;
       force = serial ? bond_force : (parallel ? force + bond_force : force);
       moment = serial ? bond_moment : (parallel ? moment + bond_moment : moment);
       normal_force = serial ? Fn_b : (parallel ? normal_force + Fn_b : normal_force);
 
-      const bool advance_bond = bonded && !must_check;
-      detail::store3(c.bond_shear_force, i, detail::select(advance_bond, Fsb, detail::load3(c.bond_shear_force, i)));
-      if constexpr (F.rolling)
-        detail::store3(c.bond_rolling_moment, i,
-                       detail::select(advance_bond, Mrb, detail::load3(c.bond_rolling_moment, i)));
-      if constexpr (F.twisting) c.bond_twisting_moment[i] = advance_bond ? Mtb : c.bond_twisting_moment[i];
+      const bool advance_bond = bonded & !must_check;
+      detail::store3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i, detail::select(advance_bond, Fsb, Fsb_old));
+      if constexpr (F.rolling) detail::store3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i, detail::select(advance_bond, Mrb, Mrb_old));
+      if constexpr (F.twisting) c_bond_twisting_moment[i] = advance_bond ? Mtb : Mtb_old;
     }
 
     // Unbonded histories advance unless the contact is a serial bond (locked)
     // or waits for pass 2.
-    const bool advance_unbonded = !serial && !must_check;
-    detail::store3(c.shear_force, i, detail::select(advance_unbonded, Fs_p, Fs_old));
-    if constexpr (F.rolling)
-      detail::store3(c.rolling_moment, i, detail::select(advance_unbonded, Mr_p, detail::load3(c.rolling_moment, i)));
-    if constexpr (F.twisting) c.twisting_moment[i] = advance_unbonded ? Mt_p : c.twisting_moment[i];
-    if constexpr (F.modification2) c.slip[i] = advance_unbonded ? slip_new : c.slip[i];
-    detail::store3(out.force, i, force);
-    detail::store3(out.moment, i, moment);
-    out.normal_force[i] = normal_force;
+    const bool advance_unbonded = !serial & !must_check;
+    detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
+    if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
+    if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
+    if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
+    detail::store3(o_force0, o_force1, o_force2, i, force);
+    detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
+    o_normal_force[i] = normal_force;
     flag[i] = must_check ? 1 : 0;
   }
+
+}
+
+}  // namespace detail
+
+template <class T, Features F, class Shrink, class OnBreakage>
+std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
+                       const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage) noexcept {
+  const std::size_t n = c.size;
+  detail::step_batch_pass1(law, c, k, out, flags);
+  const std::uint8_t* flag = flags;
 
   // Pass 2: the scalar step, with the exact failure check, for the flagged contacts.
   std::size_t flagged = 0;

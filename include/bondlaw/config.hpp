@@ -13,3 +13,20 @@
 #else
 #define BONDLAW_HOST_DEVICE
 #endif
+
+// Small hot helpers are forced inline: a 3-vector returned through memory
+// and reloaded as a vector register stalls store forwarding, which cost the
+// scalar step several times its arithmetic before this was added.
+#if defined(__CUDACC__)
+#define BONDLAW_INLINE __forceinline__
+#define BONDLAW_COLD __noinline__
+#define BONDLAW_NOINLINE __noinline__
+#elif defined(__GNUC__) || defined(__clang__)
+#define BONDLAW_INLINE inline __attribute__((always_inline))
+#define BONDLAW_COLD __attribute__((noinline, cold))
+#define BONDLAW_NOINLINE __attribute__((noinline))
+#else
+#define BONDLAW_INLINE inline
+#define BONDLAW_COLD
+#define BONDLAW_NOINLINE
+#endif

@@ -100,31 +100,32 @@ namespace detail {
 // rotation by the frame's rotation vector (exactly length-preserving, angle
 // within |theta|^3/12 of |theta|), then the projection onto the new tangent
 // plane. A vector lying along the new normal is projected to ~0: no NaN.
+// gain = 2 / (1 + |h|^2) with h = rotation / 2, shared by all vectors.
 template <class T>
-struct FrameUpdate {
-  Vec3<T> half_rotation, normal;
-  T gain;
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T frame_gain(const Vec3<T>& half_rotation) noexcept {
+  return T(2) / (T(1) + squared_norm(half_rotation));
+}
 
-  BONDLAW_HOST_DEVICE FrameUpdate(const Vec3<T>& rotation, const Vec3<T>& n) noexcept
-      : half_rotation(rotation * T(0.5)), normal(n), gain(T(2) / (T(1) + squared_norm(half_rotation))) {}
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> turn_with_frame(Vec3<T> v, const Vec3<T>& half_rotation, T gain,
+                                                           const Vec3<T>& normal) noexcept {
+  const Vec3<T> hv = cross(half_rotation, v);
+  v += (hv + cross(half_rotation, hv)) * gain;
+  return v - normal * dot(v, normal);
+}
 
-  BONDLAW_HOST_DEVICE Vec3<T> operator()(Vec3<T> v) const noexcept {
-    const Vec3<T> hv = cross(half_rotation, v);
-    v += (hv + cross(half_rotation, hv)) * gain;
-    return v - normal * dot(v, normal);
-  }
-};
+// All four stored vectors share the frame's rotation.
 
 // Scales v back onto |v| <= limit (limit >= 0): the slider and the roller.
 template <class T>
-BONDLAW_HOST_DEVICE inline Vec3<T> limit_magnitude(Vec3<T> v, T limit) noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> limit_magnitude(Vec3<T> v, T limit) noexcept {
   const T m2 = squared_norm(v);
   if (m2 > limit * limit) v *= limit / std::sqrt(m2);  // m2 > 0 here
   return v;
 }
 
 template <class T>
-BONDLAW_HOST_DEVICE constexpr T limit_value(T v, T limit) noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T limit_value(T v, T limit) noexcept {
   return std::min(std::max(v, -limit), limit);
 }
 
@@ -205,7 +206,8 @@ class ContactLaw {
   }
 
   // One step of a bonded (or formerly bonded) contact.
-  BONDLAW_HOST_DEVICE Result step(const State& state, const Bond& bond, const ContactKinematics<T>& k) const noexcept
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const Bond& bond,
+                                                const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
     return step_impl<true>(state, &bond, k);
@@ -213,7 +215,7 @@ class ContactLaw {
 
   // One step of a contact that has no bond constants (never bonded, or its
   // bond is gone). A state still marked bonded is stepped as unbonded.
-  BONDLAW_HOST_DEVICE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
     return step_impl<false>(state, nullptr, k);
   }
 
@@ -255,11 +257,11 @@ class ContactLaw {
   }
 
   template <bool WithBond>
-  BONDLAW_HOST_DEVICE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
 
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
   // loads to the unbonded contact (then limited by its peaks).
-  BONDLAW_HOST_DEVICE void break_serial(Result& r, const Bond& bond, T fn, T Fn, const ContactKinematics<T>& k,
+  BONDLAW_HOST_DEVICE BONDLAW_COLD void break_serial(Result& r, const Bond& bond, T fn, T Fn, const ContactKinematics<T>& k,
                                         T Kn_p) const noexcept;
 
   ParticleParameters<T> particle_;
@@ -271,22 +273,32 @@ class ContactLaw {
 
 template <class T, Features F, class ContactShrink>
 template <bool WithBond>
-BONDLAW_HOST_DEVICE auto ContactLaw<T, F, ContactShrink>::step_impl(const State& before, const Bond* bond,
+BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_impl(const State& before, const Bond* bond,
                                                                      const ContactKinematics<T>& k) const noexcept
     -> Result {
   const auto& p = particle_.values();
-  Result r;
+  Result r{before, {}, {}};  // built in place: no zeroing of the state first
   State& s = r.state;
-  s = before;
   const Vec3<T> n = k.normal;
 
-  // Objectivity: stored vectors turn with the contact frame.
-  const detail::FrameUpdate<T> turn(k.frame_rotation, n);
-  s.shear_force = turn(s.shear_force);
-  if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
-  if constexpr (F.bonds) {
-    s.bond_shear_force = turn(s.bond_shear_force);
-    if constexpr (F.rolling) s.bond_rolling_moment = turn(s.bond_rolling_moment);
+  [[maybe_unused]] BondState bond_state = BondState::none;
+  if constexpr (F.bonds && WithBond) bond_state = s.bond;
+
+  // Objectivity: stored vectors turn with the contact frame. Only those in
+  // use: the bond's are zero without a bond, the unbonded ones zero while a
+  // serial bond holds (turning a zero vector gives exactly zero).
+  const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
+  const T gain = detail::frame_gain(half_rotation);
+  const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
+  if (bond_state != BondState::serial) {
+    s.shear_force = turn(s.shear_force);
+    if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
+  }
+  if constexpr (F.bonds && WithBond) {
+    if (bond_state != BondState::none) {
+      s.bond_shear_force = turn(s.bond_shear_force);
+      if constexpr (F.rolling) s.bond_rolling_moment = turn(s.bond_rolling_moment);
+    }
   }
 
   // Increments of this step (Tables 1 and 2: u_s dt, w_r dt, w_t dt).
@@ -297,9 +309,6 @@ BONDLAW_HOST_DEVICE auto ContactLaw<T, F, ContactShrink>::step_impl(const State&
 
   const T R = harmonic_mean_radius(k.radius1, k.radius2);
   const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
-
-  [[maybe_unused]] BondState bond_state = BondState::none;
-  if constexpr (F.bonds && WithBond) bond_state = s.bond;
 
   // Serial bond, intact: one set of series springs, locked (no slider,
   // roller or twister), tension transmitted.
@@ -429,7 +438,7 @@ BONDLAW_HOST_DEVICE auto ContactLaw<T, F, ContactShrink>::step_impl(const State&
 }
 
 template <class T, Features F, class ContactShrink>
-BONDLAW_HOST_DEVICE void ContactLaw<T, F, ContactShrink>::break_serial(Result& r, const Bond& bond, T fn, T Fn,
+BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_serial(Result& r, const Bond& bond, T fn, T Fn,
                                                                        const ContactKinematics<T>& k,
                                                                        T Kn_p) const noexcept {
   if constexpr (F.serial) {

@@ -70,7 +70,7 @@ BONDLAW_HOST_DEVICE inline T capped_ratio_squared(T load_squared, T inv_range_sq
 // logarithms. Inputs are the loads the bond carries: Fn_b (compression
 // positive) and the squared magnitudes of Fs,b, Mr,b and Mt,b.
 template <class T>
-BONDLAW_HOST_DEVICE inline FailureDiagnostics<T> evaluate_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
+BONDLAW_HOST_DEVICE BONDLAW_COLD FailureDiagnostics<T> evaluate_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
                                                                   T Fn_b, T Fs_squared, T Mr_squared,
                                                                   T Mt_squared) noexcept {
   FailureDiagnostics<T> out;
@@ -101,7 +101,7 @@ BONDLAW_HOST_DEVICE inline FailureDiagnostics<T> evaluate_failure(const FailureF
 // The result differs from evaluate_failure() only in fs2, fr2, ft2 of an
 // intact bond (left 0 here).
 template <class T>
-BONDLAW_HOST_DEVICE inline FailureDiagnostics<T> check_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
+BONDLAW_HOST_DEVICE BONDLAW_INLINE FailureDiagnostics<T> check_failure(const FailureFit<T>& fit, const BondStrength<T>& s,
                                                                T Fn_b, T Fs_squared, T Mr_squared,
                                                                T Mt_squared) noexcept {
   const T fn = (Fn_b + s.Rnt) * s.inv_normal_range;

@@ -11,7 +11,7 @@ namespace bondlaw {
 
 // R: harmonic mean of the particle radii (Table 1, Fig. 2); equals R1 for equal spheres.
 template <class T>
-BONDLAW_HOST_DEVICE constexpr T harmonic_mean_radius(T R1, T R2) noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T harmonic_mean_radius(T R1, T R2) noexcept {
   return R1 * (T(2) * R2 / (R1 + R2));  // exactly R1 when R1 == R2
 }
 

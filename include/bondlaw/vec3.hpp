@@ -13,15 +13,15 @@ template <class T>
 struct Vec3 {
   T x{}, y{}, z{};
 
-  BONDLAW_HOST_DEVICE constexpr Vec3& operator+=(const Vec3& o) noexcept {
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3& operator+=(const Vec3& o) noexcept {
     x += o.x; y += o.y; z += o.z;
     return *this;
   }
-  BONDLAW_HOST_DEVICE constexpr Vec3& operator-=(const Vec3& o) noexcept {
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3& operator-=(const Vec3& o) noexcept {
     x -= o.x; y -= o.y; z -= o.z;
     return *this;
   }
-  BONDLAW_HOST_DEVICE constexpr Vec3& operator*=(T s) noexcept {
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3& operator*=(T s) noexcept {
     x *= s; y *= s; z *= s;
     return *this;
   }
@@ -29,27 +29,27 @@ struct Vec3 {
 };
 
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> operator+(Vec3<T> a, const Vec3<T>& b) noexcept { return a += b; }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> operator+(Vec3<T> a, const Vec3<T>& b) noexcept { return a += b; }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> operator-(Vec3<T> a, const Vec3<T>& b) noexcept { return a -= b; }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> operator-(Vec3<T> a, const Vec3<T>& b) noexcept { return a -= b; }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> operator-(const Vec3<T>& a) noexcept { return {-a.x, -a.y, -a.z}; }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> operator-(const Vec3<T>& a) noexcept { return {-a.x, -a.y, -a.z}; }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> operator*(T s, Vec3<T> a) noexcept { return a *= s; }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> operator*(T s, Vec3<T> a) noexcept { return a *= s; }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> operator*(Vec3<T> a, T s) noexcept { return a *= s; }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> operator*(Vec3<T> a, T s) noexcept { return a *= s; }
 
 template <class T>
-BONDLAW_HOST_DEVICE constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) noexcept {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) noexcept {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class T>
-BONDLAW_HOST_DEVICE constexpr T squared_norm(const Vec3<T>& a) noexcept { return dot(a, a); }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T squared_norm(const Vec3<T>& a) noexcept { return dot(a, a); }
 template <class T>
-BONDLAW_HOST_DEVICE inline T norm(const Vec3<T>& a) noexcept { return std::sqrt(dot(a, a)); }
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T norm(const Vec3<T>& a) noexcept { return std::sqrt(dot(a, a)); }
 
 }  // namespace bondlaw
