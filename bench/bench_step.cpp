@@ -37,6 +37,7 @@ void scalar_path(benchmark::State& bm, Case c) {
   bm.SetItemsProcessed(static_cast<std::int64_t>(bm.iterations() * n));
   bm.counters["state_bytes"] = double(sizeof(typename Scene<T, F>::Law::State));
   bm.counters["bond_bytes"] = bonded ? double(sizeof(typename Scene<T, F>::Law::Bond)) : 0.0;
+  bm.counters["scalar_pass_share"] = 1.0;
 }
 
 template <class T, Features F>
@@ -71,6 +72,8 @@ void batched_path(benchmark::State& bm, Case c) {
   }
   bm.SetItemsProcessed(static_cast<std::int64_t>(bm.iterations() * n));
   bm.counters["scalar_pass_share"] = double(slow) / double(bm.iterations() * n);
+  bm.counters["state_bytes"] = double(sizeof(typename Scene<T, F>::Law::State));
+  bm.counters["bond_bytes"] = scene.bonds.empty() ? 0.0 : double(sizeof(typename Scene<T, F>::Law::Bond));
 }
 
 template <class T>
