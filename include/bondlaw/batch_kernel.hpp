@@ -10,8 +10,10 @@
 
 #include "batch.hpp"
 
+// (Clang vectorizes the loop by itself where it can; its loop pragma turns a
+// refusal into a warning, which is an error in this project's builds.)
 #if defined(__clang__)
-#define BONDLAW_VECTORIZE _Pragma("clang loop vectorize(enable) interleave(enable)")
+#define BONDLAW_VECTORIZE
 #elif defined(__GNUC__)
 #define BONDLAW_VECTORIZE _Pragma("GCC ivdep")
 #else
