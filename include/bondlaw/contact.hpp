@@ -259,6 +259,55 @@ class ContactLaw {
   template <bool WithBond>
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
 
+  // The loads of the bond springs (Table 2, or the series springs) after this step's increments.
+  struct BondLoads {
+    T normal_force;  // Fn,b, compression positive
+    Vec3<T> moment;  // Mr,b + Mt,b n
+    T Mr2, Mt2;      // |Mr,b|^2, Mt,b^2 for Eq. 13
+  };
+
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads advance_bond_springs(State& s, const Bond& bond, T overlap,
+                                                                    const Vec3<T>& n, const Vec3<T>& shear_increment,
+                                                                    [[maybe_unused]] const Vec3<T>& roll_increment,
+                                                                    [[maybe_unused]] T twist_increment) const noexcept {
+    BondLoads b{bond.normal_stiffness * (overlap - s.reference_overlap), {}, T(0), T(0)};
+    s.bond_shear_force += shear_increment * bond.shear_stiffness;
+    if constexpr (F.rolling) {
+      s.bond_rolling_moment += roll_increment * bond.rolling_stiffness;
+      b.moment = s.bond_rolling_moment;
+      b.Mr2 = squared_norm(s.bond_rolling_moment);
+    }
+    if constexpr (F.twisting) {
+      s.bond_twisting_moment += twist_increment * bond.twisting_stiffness;
+      b.moment += n * s.bond_twisting_moment;
+      b.Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
+    }
+    return b;
+  }
+
+  // Fills the breakage event (with the exact Eq. 13 terms when diagnostics are on).
+  BONDLAW_HOST_DEVICE BONDLAW_COLD void record_breakage(Result& r, const Bond& bond, BondType type,
+                                                        const FailureDiagnostics<T>& f,
+                                                        const BondLoads& b) const noexcept {
+    r.event.mode = f.mode;
+    r.event.type = type;
+    r.event.fn = f.fn;
+    if constexpr (F.diagnostics) {
+      const State& s = r.state;
+      const FailureDiagnostics<T> d =
+          evaluate_failure(fit_, bond.strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
+      auto& out = r.event.diagnostics;
+      out.fs2 = d.fs2;
+      out.fr2 = d.fr2;
+      out.ft2 = d.ft2;
+      out.normal_force = b.normal_force;
+      out.shear_force = s.bond_shear_force;
+      if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
+      if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
+    }
+    (void)bond;
+  }
+
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
   // loads to the unbonded contact (then limited by its peaks).
   BONDLAW_HOST_DEVICE BONDLAW_COLD void break_serial(Result& r, const Bond& bond, T fn, T Fn, const ContactKinematics<T>& k,
@@ -314,40 +363,15 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // roller or twister), tension transmitted.
   if constexpr (F.serial && WithBond) {
     if (bond_state == BondState::serial) {
-      const T Fn = bond->normal_stiffness * (k.overlap - s.reference_overlap);
-      s.bond_shear_force += shear_increment * bond->shear_stiffness;
-      Vec3<T> moment{};
-      T Mr2 = T(0), Mt2 = T(0);
-      if constexpr (F.rolling) {
-        s.bond_rolling_moment += roll_increment * bond->rolling_stiffness;
-        moment = s.bond_rolling_moment;
-        Mr2 = squared_norm(s.bond_rolling_moment);
-      }
-      if constexpr (F.twisting) {
-        s.bond_twisting_moment += twist_increment * bond->twisting_stiffness;
-        moment += n * s.bond_twisting_moment;
-        Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
-      }
-      r.loads = {n * Fn + s.bond_shear_force, moment, Fn};
+      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, n, shear_increment, roll_increment,
+                                               twist_increment);
+      const T Fn = b.normal_force;
+      r.loads = {n * Fn + s.bond_shear_force, b.moment, Fn};
       if (bond->breakable) {
         const FailureDiagnostics<T> f =
-            check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), Mr2, Mt2);
+            check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
         if (!f.intact()) {
-          r.event.mode = f.mode;
-          r.event.type = BondType::serial;
-          r.event.fn = f.fn;
-          if constexpr (F.diagnostics) {
-            const FailureDiagnostics<T> d =
-                evaluate_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), Mr2, Mt2);
-            auto& out = r.event.diagnostics;
-            out.fs2 = d.fs2;
-            out.fr2 = d.fr2;
-            out.ft2 = d.ft2;
-            out.normal_force = Fn;
-            out.shear_force = s.bond_shear_force;
-            if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
-            if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
-          }
+          record_breakage(r, *bond, BondType::serial, f, b);
           break_serial(r, *bond, f.fn, Fn, k, Kn_p);
         }
       }
@@ -386,42 +410,17 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // Parallel bond, intact: Table 2 springs beside the unbonded contact.
   if constexpr (F.bonds && WithBond) {
     if (bond_state == BondState::parallel) {
-      const T Fn_b = bond->normal_stiffness * (k.overlap - s.reference_overlap);
-      s.bond_shear_force += shear_increment * bond->shear_stiffness;
-      Vec3<T> moment{};
-      T Mr2 = T(0), Mt2 = T(0);
-      if constexpr (F.rolling) {
-        s.bond_rolling_moment += roll_increment * bond->rolling_stiffness;
-        moment = s.bond_rolling_moment;
-        Mr2 = squared_norm(s.bond_rolling_moment);
-      }
-      if constexpr (F.twisting) {
-        s.bond_twisting_moment += twist_increment * bond->twisting_stiffness;
-        moment += n * s.bond_twisting_moment;
-        Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
-      }
+      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, n, shear_increment, roll_increment,
+                                               twist_increment);
       FailureDiagnostics<T> f;
-      if (bond->breakable) f = check_failure(fit_, bond->strength, Fn_b, squared_norm(s.bond_shear_force), Mr2, Mt2);
+      if (bond->breakable)
+        f = check_failure(fit_, bond->strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
       if (f.intact()) {
-        r.loads.force += n * Fn_b + s.bond_shear_force;
-        r.loads.moment += moment;
-        r.loads.normal_force += Fn_b;
+        r.loads.force += n * b.normal_force + s.bond_shear_force;
+        r.loads.moment += b.moment;
+        r.loads.normal_force += b.normal_force;
       } else {  // breakage removes the bond loads at once; the physical contact goes on
-        r.event.mode = f.mode;
-        r.event.type = BondType::parallel;
-        r.event.fn = f.fn;
-        if constexpr (F.diagnostics) {
-          const FailureDiagnostics<T> d =
-              evaluate_failure(fit_, bond->strength, Fn_b, squared_norm(s.bond_shear_force), Mr2, Mt2);
-          auto& out = r.event.diagnostics;
-          out.fs2 = d.fs2;
-          out.fr2 = d.fr2;
-          out.ft2 = d.ft2;
-          out.normal_force = Fn_b;
-          out.shear_force = s.bond_shear_force;
-          if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
-          if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
-        }
+        record_breakage(r, *bond, BondType::parallel, f, b);
         s.bond = BondState::none;
         s.reference_overlap = T(0);  // a parallel bond uses no Modification 1
         s.bond_shear_force = {};
