@@ -49,6 +49,7 @@ install(FILES ${PROJECT_BINARY_DIR}/bondlawConfig.cmake ${PROJECT_BINARY_DIR}/bo
 
 if(BONDLAW_BUILD_TESTS)
   enable_testing()
+  find_package(doctest REQUIRED)
   add_subdirectory(tests)
 endif()
 if(BONDLAW_BUILD_BENCHMARKS)

@@ -1,5 +1,3 @@
-find_package(doctest REQUIRED)
-
 add_library(bondlaw_test_main OBJECT main.cpp)
 target_link_libraries(bondlaw_test_main PUBLIC doctest::doctest bondlaw_project_flags)
 
