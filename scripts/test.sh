@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: gcc and clang with warnings
-# as errors, then once more under AddressSanitizer + UndefinedBehaviorSanitizer.
+# as errors, then once more under AddressSanitizer + UndefinedBehaviorSanitizer
+# (there without the slow cemented-sand test).
 # Usage: scripts/test.sh [build-root]   (default: build-test)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,16 +9,18 @@ bash scripts/setup.sh
 root=${1:-build-test}
 jobs=$(nproc)
 
-run() {  # name, then extra cmake arguments
-  local name=$1; shift
+run() {  # name, ctest arguments (quoted), then extra cmake arguments
+  local name=$1 ctest_args=$2; shift 2
   echo "=== $name ==="
   cmake -S . -B "$root/$name" -DBONDLAW_WARNINGS_AS_ERRORS=ON -DBONDLAW_BUILD_EXAMPLES=ON "$@" >/dev/null
   cmake --build "$root/$name" -j"$jobs"
-  ctest --test-dir "$root/$name" --output-on-failure -j"$jobs"
+  # shellcheck disable=SC2086
+  ctest --test-dir "$root/$name" --output-on-failure -j"$jobs" $ctest_args
 }
 
-run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
-run clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
-run sanitizers -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONDLAW_SANITIZE=ON \
+run gcc "" -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
+run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
+# The slow cemented-sand test (label "slow") is left out under the sanitizers, where it would take ~10 minutes.
+run sanitizers "-LE slow" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONDLAW_SANITIZE=ON \
     -DBONDLAW_BUILD_BENCHMARKS=OFF
 echo "all test configurations passed"

@@ -1,0 +1,260 @@
+// The paper's Section 4 at laptop scale: a polydisperse packing in a box of
+// six frictionless walls, brought to 50 kPa unbonded, cemented with the
+// Section 3 procedure at a target bond content, compressed to the confining
+// stress and sheared in triaxial compression at constant lateral stress.
+//
+// cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] [--eb-over-ep X]
+//                   [--sigma-c S] [--sigma-t S] [--m0 M] [--w W] [--seed S] [--strain E]
+//                   [--shear-steps N] [--out DIR]
+//
+// Writes DIR/triaxial_<content>.csv (axial strain, q, volumetric strain,
+// broken bond fraction) and DIR/breakage_<content>.csv (mode, fn, fs2, fr2,
+// ft2, strain) and prints the peak deviator stress of each content.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/dem.hpp"
+
+namespace {
+
+using dem::Simulation;
+using dem::Sphere;
+using dem::V;
+
+struct Options {
+  int spheres = 500;
+  std::vector<double> contents{0, 1, 3};  // bond volume content Vb/Vs [%]
+  double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
+  unsigned seed = 1;
+  long shear_steps = 40000;
+  std::string out = ".";
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--spheres") o.spheres = std::stoi(v);
+    else if (a == "--contents") {
+      o.contents.clear();
+      std::stringstream ss(v);
+      for (std::string item; std::getline(ss, item, ',');) o.contents.push_back(std::stod(item));
+    } else if (a == "--confining") o.confining = std::stod(v);
+    else if (a == "--eb-over-ep") o.eb_over_ep = std::stod(v);
+    else if (a == "--sigma-c") o.sigma_c = std::stod(v);
+    else if (a == "--sigma-t") o.sigma_t = std::stod(v);
+    else if (a == "--m0") o.m0 = std::stod(v);
+    else if (a == "--w") o.w = std::stod(v);
+    else if (a == "--seed") o.seed = unsigned(std::stoul(v));
+    else if (a == "--strain") o.strain = std::stod(v);
+    else if (a == "--shear-steps") o.shear_steps = std::stol(v);
+    else if (a == "--out") o.out = v;
+    else throw std::invalid_argument("unknown option " + a);
+  }
+  return o;
+}
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double density = 2650, density_scaling = 1e3;  // quasi-static: masses scaled up (documented)
+
+dem::Law make_law(const Options& o, double friction) {
+  const bondlaw::ParticleParameters<double> particle({.friction = friction});
+  const bondlaw::BondMaterial<double> material({.youngs_modulus = o.eb_over_ep * particle->youngs_modulus,
+                                                .compressive_strength = o.sigma_c,
+                                                .tensile_strength = o.sigma_t});
+  return dem::Law(particle, material);
+}
+
+// Random non-overlapping spheres (radii 0.08-0.12 mm) in a loose 1 x 1 x 2 box.
+Simulation generate(const Options& o, const dem::Law& law, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> radius(0.8e-4, 1.2e-4), u(0, 1);
+  std::vector<Sphere> s;
+  double solid = 0;
+  std::vector<double> radii(static_cast<unsigned>(std::clamp(o.spheres, 2, 1000000)));
+  for (double& r : radii) r = radius(rng), solid += 4.0 / 3 * pi * r * r * r;
+  const double width = std::cbrt(solid / 0.22 / 2);  // solid fraction 0.22 at the start
+  const V low{0, 0, 0}, high{width, width, 2 * width};
+  for (double r : radii) {
+    for (int attempt = 0; attempt < 100000; ++attempt) {
+      const V x{r + u(rng) * (width - 2 * r), r + u(rng) * (width - 2 * r), r + u(rng) * (2 * width - 2 * r)};
+      bool free = true;
+      for (const Sphere& t : s)
+        if (bondlaw::squared_norm(t.x - x) < (t.radius + r) * (t.radius + r)) free = false;
+      if (!free) continue;
+      Sphere p;
+      p.x = x;
+      p.radius = r;
+      p.mass = density_scaling * density * 4.0 / 3 * pi * r * r * r;
+      p.inertia = 0.4 * p.mass * r * r;
+      s.push_back(p);
+      break;
+    }
+  }
+  Simulation sim(law, std::move(s), low, high);
+  sim.skin = 0.4 * sim.mean_radius();
+  return sim;
+}
+
+double solid_fraction(const Simulation& s) {
+  double v = 0;
+  for (const Sphere& p : s.spheres) v += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
+  return v / s.volume();
+}
+
+// Strain-controlled compaction: all walls move in at a fixed speed (a
+// thousandth of a radius per step) until the solid fraction reaches `target`
+// (wall stresses of a loose gas of spheres are too noisy to stop on).
+void compact(Simulation& s, double target, long max_steps) {
+  const double speed = 1e-3 * s.mean_radius() / s.dt;
+  for (long i = 0; i < max_steps && solid_fraction(s) < target; ++i) {
+    s.wall_velocity_low = {speed, speed, 2 * speed};
+    s.wall_velocity_high = {-speed, -speed, -2 * speed};
+    s.step();
+  }
+  s.wall_velocity_low = s.wall_velocity_high = V{};
+}
+
+// Servo every axis to `stress` until all three agree within 1 % (or the step budget ends).
+void consolidate(Simulation& s, double stress, long max_steps) {
+  for (long i = 0; i < max_steps; ++i) {
+    for (int axis = 0; axis < 3; ++axis) dem::servo(s, axis, stress);
+    s.step();
+    if (i % 200 == 0 && i > 2000) {
+      bool done = true;
+      for (int axis = 0; axis < 3; ++axis) done &= std::abs(s.wall_stress(axis) - stress) < 0.01 * stress;
+      if (done) break;
+    }
+  }
+  s.wall_velocity_low = s.wall_velocity_high = V{};
+}
+
+// Section 3: beta_b from Eq. 16 (truncated normal) for each candidate pair,
+// slenderness limit m0, parallel at contact, serial across a gap. The
+// standard-normal draws z are fixed, so the bond content grows with beta_0
+// and the bisection on beta_0 converges.
+struct Cementation {
+  std::vector<double> z;  // one truncated standard-normal draw per candidate pair
+
+  double apply(Simulation& s, double beta_0, double w, double m0, bool commit) {
+    Simulation trial = s;
+    std::size_t k = 0;
+    const double volume_of_bonds = trial.assign_bonds([&](const dem::Pair& p, double gap) {
+      const double beta_b = beta_0 + w * z[k++ % z.size()] / 3;  // Eq. 16 with w = 3 sigma
+      const Sphere &a = trial.spheres[p.i], &b = trial.spheres[p.j];
+      const double Ds = 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius);
+      const double Db = bondlaw::bond_diameter(std::clamp(beta_b, 1e-3, 1.0), Ds);  // Eq. 15
+      const double m = std::max(gap, 0.0) / Db;
+      return m <= m0 ? Db : 0.0;
+    });
+    double solids = 0;
+    for (const Sphere& p : s.spheres) solids += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
+    if (commit) s = std::move(trial);
+    return volume_of_bonds / solids;
+  }
+};
+
+struct Curve {
+  double peak_q = 0, initial_stiffness = 0, residual_q = 0;
+};
+
+Curve run_content(Simulation s, const Options& o, double content, Cementation& cement, std::mt19937_64& rng) {
+  const std::string tag = std::to_string(int(std::lround(content * 10)));
+  if (content > 0) {
+    double lo = 0.01, hi = 0.9;
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (cement.apply(s, mid, o.w, o.m0, false) * 100 < content ? lo : hi) = mid;
+    }
+    const double beta_0 = 0.5 * (lo + hi);
+    const double achieved = cement.apply(s, beta_0, o.w, o.m0, true) * 100;
+    std::printf("  bond content %.2f %%: beta_0 = %.3f (paper: 0.29 for 1 %%, 0.387 for 3 %%), %zu bonds\n", achieved,
+                beta_0, s.bonds.size());
+  } else {
+    std::printf("  uncemented\n");
+  }
+  (void)rng;
+  s.dt = 0.2 * s.critical_time_step();
+  consolidate(s, o.confining, 60000);
+  const double H0 = s.high.z - s.low.z, V0 = s.volume();
+  const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
+  const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
+  std::FILE* f = std::fopen((o.out + "/triaxial_" + tag + ".csv").c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write in " + o.out);
+  std::fprintf(f, "axial_strain,q_kPa,volumetric_strain,broken_bond_fraction\n");
+  Curve c;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i <= o.shear_steps; ++i) {
+    dem::servo(s, 0, o.confining);
+    dem::servo(s, 1, o.confining);
+    const double H = s.high.z - s.low.z;
+    s.wall_velocity_low.z = 0.5 * rate * H;
+    s.wall_velocity_high.z = -0.5 * rate * H;
+    s.axial_strain_now = (H0 - H) / H0;
+    s.step();
+    if (i % 200 == 0) {
+      const double ea = (H0 - (s.high.z - s.low.z)) / H0;
+      const double q = s.wall_stress(2) - 0.5 * (s.wall_stress(0) + s.wall_stress(1));
+      const double ev = (V0 - s.volume()) / V0;
+      const double broken = s.bonds.empty() ? 0.0 : 1.0 - double(s.intact_bonds()) / double(bonds0);
+      std::fprintf(f, "%.6f,%.4f,%.6f,%.5f\n", ea, q / 1e3, ev, broken);
+      c.peak_q = std::max(c.peak_q, q);
+      if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
+      c.residual_q = q;
+    }
+    if (i > 0 && i % (o.shear_steps / 5) == 0) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("    strain %.1f %%, %.0f steps/s, %.0f s left\n", 100 * s.axial_strain_now, double(i) / elapsed,
+                  elapsed * double(o.shear_steps - i) / double(i));
+    }
+  }
+  std::fclose(f);
+  f = std::fopen((o.out + "/breakage_" + tag + ".csv").c_str(), "w");
+  std::fprintf(f, "mode,type,fn,fs2,fr2,ft2,axial_strain\n");
+  for (const auto& e : s.breakages)
+    std::fprintf(f, "%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f\n", bondlaw::to_string(e.mode),
+                 e.type == bondlaw::BondType::serial ? "serial" : "parallel", e.fn, e.fs2, e.fr2, e.ft2, e.axial_strain);
+  std::fclose(f);
+  const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
+  std::printf("  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "
+              "integration %.0f %%\n",
+              1e6 * total / double(s.steps_taken()), double(s.contact_steps) / total, 100 * s.seconds_law / total,
+              100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total);
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options o = parse(argc, argv);
+  std::mt19937_64 rng(o.seed);
+  std::printf("cemented_triaxial: %d spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
+              o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
+  Simulation s = generate(o, make_law(o, 0.1), rng);
+  s.dt = 0.2 * s.critical_time_step();
+  compact(s, 0.5, 400000);  // friction 0.1 while packing: a medium-dense sample
+  consolidate(s, 50e3, 100000);
+  s.law_ = make_law(o, 0.5);
+  consolidate(s, 50e3, 20000);
+  std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
+              (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / solid_fraction(s) - 1);
+  Cementation cement;
+  std::normal_distribution<double> normal;
+  cement.z.resize(s.pairs.size() * 4 + 1024);
+  for (double& z : cement.z) do z = normal(rng); while (std::abs(z) > 3);
+  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa\n");
+  for (double content : o.contents) {
+    const Curve c = run_content(s, o, content, cement, rng);
+    std::printf("%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3);
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "cemented_triaxial: %s\n", e.what());
+  return 2;
+}
