@@ -5,7 +5,7 @@
 //
 // cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] [--eb-over-ep X]
 //                   [--sigma-c S] [--sigma-t S] [--m0 M] [--w W] [--seed S] [--strain E]
-//                   [--shear-steps N] [--out DIR]
+//                   [--shear-steps N] [--out DIR] [--profile-steps N]
 //
 // Writes DIR/triaxial_<content>.csv (axial strain, q, volumetric strain,
 // broken bond fraction) and DIR/breakage_<content>.csv (mode, fn, fs2, fr2,
@@ -34,6 +34,7 @@ struct Options {
   double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
   unsigned seed = 1;
   long shear_steps = 40000;
+  long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
   std::string out = ".";
 };
 
@@ -56,6 +57,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--strain") o.strain = std::stod(v);
     else if (a == "--shear-steps") o.shear_steps = std::stol(v);
     else if (a == "--out") o.out = v;
+    else if (a == "--profile-steps") o.profile_steps = std::stol(v);
     else throw std::invalid_argument("unknown option " + a);
   }
   return o;
@@ -180,6 +182,7 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
     std::printf("  uncemented\n");
   }
   (void)rng;
+  s.reset_profile();
   s.dt = 0.2 * s.critical_time_step();
   consolidate(s, o.confining, 60000);
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
@@ -238,6 +241,15 @@ int main(int argc, char** argv) try {
               o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
   Simulation s = generate(o, make_law(o, 0.1), rng);
   s.dt = 0.2 * s.critical_time_step();
+  if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
+    compact(s, 1.0, o.profile_steps);
+    const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
+    std::printf("profile over %ld compaction steps: %.1f us per step, %zu pairs, %.2e contact-steps/s; law %.0f %%, "
+                "neighbour search %.0f %%, walls and integration %.0f %%\n",
+                o.profile_steps, 1e6 * total / double(s.steps_taken()), s.pairs.size(), double(s.contact_steps) / total,
+                100 * s.seconds_law / total, 100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total);
+    return 0;
+  }
   compact(s, 0.5, 400000);  // friction 0.1 while packing: a medium-dense sample
   consolidate(s, 50e3, 100000);
   s.law_ = make_law(o, 0.5);

@@ -65,3 +65,19 @@ TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statisti
     CHECK(twisting < rolling);
   }
 }
+
+TEST_CASE("results do not depend on the number of OpenMP threads") {
+  const std::string base = std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 200 --shear-steps 2000 --contents 1 --out ";
+  std::system("mkdir -p threads_1 threads_2");
+  REQUIRE(std::system(("OMP_NUM_THREADS=1 " + base + "threads_1 > /dev/null").c_str()) == 0);
+  REQUIRE(std::system(("OMP_NUM_THREADS=2 " + base + "threads_2 > /dev/null").c_str()) == 0);
+  for (const char* file : {"/triaxial_10.csv", "/breakage_10.csv"}) {
+    std::ifstream a(std::string("threads_1") + file), b(std::string("threads_2") + file);
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    INFO(file);
+    CHECK(sa.str().size() > 100);
+    CHECK(sa.str() == sb.str());  // identical: loads are summed in contact order
+  }
+}

@@ -116,6 +116,10 @@ class Simulation {
     time += dt;
   }
   std::size_t steps_taken() const { return steps_; }
+  void reset_profile() {
+    seconds_neighbours = seconds_law = seconds_walls_integration = 0;
+    contact_steps = steps_ = 0;
+  }
 
   // Bond the pairs selected by `choose(pair, gap) -> Db or 0`. Returns bond volume.
   template <class Choose>
