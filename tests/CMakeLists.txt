@@ -16,3 +16,22 @@ if(NOT BONDLAW_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
                    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
+
+# Device compilation of the step (CUDA): built and run when nvcc is found.
+# Without a GPU the program only reports that it compiled.
+option(BONDLAW_BUILD_CUDA_TEST "Compile the CUDA kernel test when nvcc is found" ON)
+if(BONDLAW_BUILD_CUDA_TEST AND NOT BONDLAW_SANITIZE)
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    enable_language(CUDA)
+    add_executable(test_cuda_step cuda/step_kernel.cu)
+    set_target_properties(test_cuda_step PROPERTIES CUDA_STANDARD 20 CUDA_ARCHITECTURES 90)
+    # (CMake 3.25 does not know how to ask nvcc 13 for C++20, so say it here.)
+    target_compile_options(test_cuda_step PRIVATE -std=c++20 --expt-relaxed-constexpr -Werror=all-warnings)
+    target_link_libraries(test_cuda_step PRIVATE bondlaw::bondlaw)
+    add_test(NAME cuda_step COMMAND test_cuda_step)
+  else()
+    message(STATUS "bondlaw: nvcc not found, CUDA compile test skipped")
+  endif()
+endif()

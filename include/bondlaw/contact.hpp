@@ -146,11 +146,11 @@ class ContactLaw {
                       ContactShrink shrink = ContactShrink{})
       : particle_(particle), material_(material), fit_(fit), post_failure_(post_failure), shrink_(shrink) {}
 
-  const ParticleParameters<T>& particle() const noexcept { return particle_; }
-  const BondMaterial<T>& material() const noexcept { return material_; }
-  const FailureFit<T>& fit() const noexcept { return fit_; }
-  const PostFailureParameters<T>& post_failure() const noexcept { return post_failure_; }
-  const ContactShrink& contact_shrink() const noexcept { return shrink_; }
+  BONDLAW_HOST_DEVICE const ParticleParameters<T>& particle() const noexcept { return particle_; }
+  BONDLAW_HOST_DEVICE const BondMaterial<T>& material() const noexcept { return material_; }
+  BONDLAW_HOST_DEVICE const FailureFit<T>& fit() const noexcept { return fit_; }
+  BONDLAW_HOST_DEVICE const PostFailureParameters<T>& post_failure() const noexcept { return post_failure_; }
+  BONDLAW_HOST_DEVICE const ContactShrink& contact_shrink() const noexcept { return shrink_; }
 
   // Once per bond: all constants from geometry (sphere radii, bond diameter Db,
   // gap Hb; Hb = 0 makes a parallel bond) and material. Throws

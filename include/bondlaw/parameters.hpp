@@ -67,8 +67,8 @@ class ParticleParameters {
     detail::require_positive("particle.crushing_factor (f_c)", v.crushing_factor);
   }
 
-  const Values& values() const noexcept { return values_; }
-  const Values* operator->() const noexcept { return &values_; }
+  BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }
+  BONDLAW_HOST_DEVICE const Values* operator->() const noexcept { return &values_; }
 
  private:
   Values values_;
@@ -102,8 +102,8 @@ class BondMaterial {
                     "bond.min_slenderness", v.min_slenderness, "(0, 1]");
   }
 
-  const Values& values() const noexcept { return values_; }
-  const Values* operator->() const noexcept { return &values_; }
+  BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }
+  BONDLAW_HOST_DEVICE const Values* operator->() const noexcept { return &values_; }
 
  private:
   Values values_;

@@ -20,8 +20,8 @@ class PostFailureParameters {
   explicit PostFailureParameters(const Values& v = Values{}) : values_(v) {
     detail::require(v.crushed_fn > T(0) && v.crushed_fn <= T(1), "post_failure.crushed_fn", v.crushed_fn, "(0, 1]");
   }
-  const Values& values() const noexcept { return values_; }
-  const Values* operator->() const noexcept { return &values_; }
+  BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }
+  BONDLAW_HOST_DEVICE const Values* operator->() const noexcept { return &values_; }
 
  private:
   Values values_;

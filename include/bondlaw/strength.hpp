@@ -106,8 +106,8 @@ class FailureFit {
     tabulate(v.twisting, inv_sq_lower_[2]);
   }
 
-  const Values& values() const noexcept { return values_; }
-  const Values* operator->() const noexcept { return &values_; }
+  BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }
+  BONDLAW_HOST_DEVICE const Values* operator->() const noexcept { return &values_; }
 
   // 1 / (lower bound of S on bin)^2 for direction 0 = shear, 1 = rolling,
   // 2 = twisting; +inf where the bound is 0 (the envelope touches 0 there).
