@@ -3,7 +3,8 @@
 // omega_max dt <= 2, omega_max^2 the largest eigenvalue of M^-1 K.
 //
 //   normal:           omega^2 = Kn (1/m1 + 1/m2)
-//   shear + rolling:  the shear spring acts on du = u1 - u2 + R1 phi1 + R2 phi2,
+//   shear + rolling:  the shear spring acts on du = u1 - u2 + R1 phi1 + R2 phi2
+//                     (R1, R2: the lever arms R - un/2 that the kinematics use),
 //                     the rolling spring on phi1 - phi2 (phi about n x t), so
 //                     omega^2 = largest eigenvalue of [[Ks A, Ks C], [Kr C, Kr B]],
 //                     A = 1/m1 + 1/m2 + R1^2/I1 + R2^2/I2, B = 1/I1 + 1/I2, C = R1/I1 - R2/I2
@@ -34,7 +35,7 @@ template <class T>
 struct SphereInertia {
   T mass{};               // [kg]
   T moment_of_inertia{};  // [kg m^2]; 0.4 m R^2 for a solid sphere
-  T radius{};             // lever arm to the contact [m]
+  T lever_arm{};          // centre to contact point, R - un/2 (R + Hb/2 across a serial bond's gap) [m]
 };
 
 namespace detail {
@@ -50,8 +51,8 @@ BONDLAW_HOST_DEVICE inline CriticalTimeStep<T> critical_time_step(T Kn, T Ks, T 
                                                                   const SphereInertia<T>& s2) noexcept {
   const T inv_m = T(1) / s1.mass + T(1) / s2.mass;
   const T inv_I = T(1) / s1.moment_of_inertia + T(1) / s2.moment_of_inertia;
-  const T A = inv_m + s1.radius * s1.radius / s1.moment_of_inertia + s2.radius * s2.radius / s2.moment_of_inertia;
-  const T C = s1.radius / s1.moment_of_inertia - s2.radius / s2.moment_of_inertia;
+  const T A = inv_m + s1.lever_arm * s1.lever_arm / s1.moment_of_inertia + s2.lever_arm * s2.lever_arm / s2.moment_of_inertia;
+  const T C = s1.lever_arm / s1.moment_of_inertia - s2.lever_arm / s2.moment_of_inertia;
   const T p = Ks * A, q = Kr * inv_I;
   const T shear_rolling = (p + q) / T(2) + std::sqrt((p - q) * (p - q) / T(4) + Ks * Kr * C * C);
   return {detail::step_for(Kn * inv_m), detail::step_for(shear_rolling), detail::step_for(Kt * inv_I)};
