@@ -2,7 +2,7 @@ add_library(bondlaw_test_main OBJECT main.cpp)
 target_link_libraries(bondlaw_test_main PUBLIC doctest::doctest bondlaw_project_flags)
 
 # One test program per header (tests mirror include/bondlaw/).
-set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters contact features timestep batch stability)
+set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters contact features timestep batch stability extremes)
 foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest bondlaw_project_flags)
