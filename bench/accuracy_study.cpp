@@ -191,11 +191,13 @@ Outcome chain_to_breakage(double fraction) {
     for (int c = 0; c < n - 1; ++c) {
       const auto k = bondlaw::contact_kinematics(s[c].x, s[c].v, s[c].w, s[c].R, s[c + 1].x, s[c + 1].v, s[c + 1].w,
                                                  s[c + 1].R, dt);
+      // The bond's force this step (Table 2, total form), known before the step is taken.
+      const double Fn = double(bonds[c].normal_stiffness) * double(k.overlap - states[c].reference_overlap);
       const auto r = p.law.step(states[c], bonds[c], k);
       states[c] = r.state;
       f[c] += r.loads.force * T(-1);
       f[c + 1] += r.loads.force;
-      if (r.event.occurred()) force_at_break = -double(r.event.diagnostics.normal_force);
+      if (r.event.occurred()) force_at_break = -Fn;
     }
     s[0].v = {0, 0, -speed};
     s[n - 1].v = {0, 0, speed};
@@ -209,6 +211,11 @@ Outcome chain_to_breakage(double fraction) {
 }
 
 constexpr Features reduced = bondlaw::minimal_bonded;
+
+template <Features F>
+struct FeatureTag {
+  static constexpr Features value = F;
+};
 
 template <class T>
 const char* name() { return sizeof(T) == 8 ? "double" : "float"; }
@@ -227,18 +234,21 @@ int main(int argc, char** argv) {
     std::printf("| %s | %s | %s | %.2f | %.2e | %.1f | %.3f |\n", problem, scalar, features, fraction, o.error, ns, o.seconds);
     std::fprintf(csv, "%s,%s,%s,%.2f,%.6e,%.3f,%.6f\n", problem, scalar, features, fraction, o.error, ns, o.seconds);
   };
-  for (double fraction : {0.05, 0.1, 0.2, 0.5, 0.9}) {
-    report("a_normal_vibration", "double", "full", fraction, normal_vibration<double, bondlaw::full_model>(fraction));
-    report("a_normal_vibration", "float", "full", fraction, normal_vibration<float, bondlaw::full_model>(fraction));
-    report("a_normal_vibration", "double", "reduced", fraction, normal_vibration<double, reduced>(fraction));
-    report("b_rotational_vibration", "double", "full", fraction, rotational_vibration<double, bondlaw::full_model>(fraction));
-    report("b_rotational_vibration", "float", "full", fraction, rotational_vibration<float, bondlaw::full_model>(fraction));
-    report("c_shear_to_breakage", "double", "full", fraction, sheared_to_breakage<double, bondlaw::full_model>(fraction));
-    report("c_shear_to_breakage", "float", "full", fraction, sheared_to_breakage<float, bondlaw::full_model>(fraction));
-    report("c_shear_to_breakage", "double", "reduced", fraction, sheared_to_breakage<double, reduced>(fraction));
-    report("d_chain_to_breakage", "double", "full", fraction, chain_to_breakage<double, bondlaw::full_model>(fraction));
-    report("d_chain_to_breakage", "float", "full", fraction, chain_to_breakage<float, bondlaw::full_model>(fraction));
-  }
+  const auto all = [&](auto scalar_tag, auto features_tag, const char* features) {
+    using T = decltype(scalar_tag);
+    constexpr Features F = decltype(features_tag)::value;
+    for (double fraction : {0.05, 0.1, 0.2, 0.5, 0.9}) {
+      report("a_normal_vibration", name<T>(), features, fraction, normal_vibration<T, F>(fraction));
+      if constexpr (F.rolling && F.twisting)  // the reduced set has no rotational springs
+        report("b_rotational_vibration", name<T>(), features, fraction, rotational_vibration<T, F>(fraction));
+      report("c_shear_to_breakage", name<T>(), features, fraction, sheared_to_breakage<T, F>(fraction));
+      report("d_chain_to_breakage", name<T>(), features, fraction, chain_to_breakage<T, F>(fraction));
+    }
+  };
+  all(double{}, FeatureTag<bondlaw::full_model>{}, "full");
+  all(float{}, FeatureTag<bondlaw::full_model>{}, "full");
+  all(double{}, FeatureTag<reduced>{}, "reduced");
+  all(float{}, FeatureTag<reduced>{}, "reduced");
   std::fclose(csv);
   return 0;
 }
