@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <bondlaw/bondlaw.hpp>
+#include <cstddef>
 #include <type_traits>
 
 using bondlaw::BondConstants;
@@ -68,6 +69,23 @@ TEST_CASE_TEMPLATE("state, bond and kinematics are trivially copyable standard-l
   const ContactState<T> s{};
   CHECK(s.bond == bondlaw::BondState::none);
   CHECK(s.shear_force == bondlaw::Vec3<T>{});
+}
+
+TEST_CASE_TEMPLATE("memory layout of the full-model state, as documented in docs/contact-law.md", T, float, double) {
+  using S = ContactState<T>;
+  constexpr std::size_t t = sizeof(T);
+  static_assert(offsetof(S, shear_force) == 0);
+  static_assert(offsetof(S, rolling_moment) == 3 * t);
+  static_assert(offsetof(S, twisting_moment) == 6 * t);
+  static_assert(offsetof(S, bond_shear_force) == 7 * t);
+  static_assert(offsetof(S, bond_rolling_moment) == 10 * t);
+  static_assert(offsetof(S, bond_twisting_moment) == 13 * t);
+  static_assert(offsetof(S, reference_overlap) == 14 * t);
+  static_assert(offsetof(S, slip) == 15 * t);
+  static_assert(offsetof(S, initial_contact_radius) == 16 * t);
+  static_assert(offsetof(S, bond) == 17 * t);
+  static_assert(sizeof(S) == 18 * t && alignof(S) == alignof(T));
+  CHECK(true);
 }
 
 TEST_CASE("inconsistent feature sets are rejected at compile time") {

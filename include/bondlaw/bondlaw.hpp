@@ -16,6 +16,7 @@
 //   kinematics of one contact          kinematics.hpp
 //   critical time step                 timestep.hpp
 //   many contacts at once (SoA)        batch.hpp
+//   Eigen and raw-array adapters       eigen.hpp (not included here: include it where needed)
 // Units are SI; normal forces are positive in compression.
 #pragma once
 
