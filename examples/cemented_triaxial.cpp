@@ -166,7 +166,7 @@ struct Curve {
   double peak_q = 0, initial_stiffness = 0, residual_q = 0;
 };
 
-Curve run_content(Simulation s, const Options& o, double content, Cementation& cement, std::mt19937_64& rng) {
+Curve run_content(Simulation s, const Options& o, double content, Cementation& cement) {
   const std::string tag = std::to_string(int(std::lround(content * 10)));
   if (content > 0) {
     double lo = 0.01, hi = 0.9;
@@ -181,7 +181,6 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
   } else {
     std::printf("  uncemented\n");
   }
-  (void)rng;
   s.reset_profile();
   s.dt = 0.2 * s.critical_time_step();
   consolidate(s, o.confining, 60000);
@@ -262,7 +261,7 @@ int main(int argc, char** argv) try {
   for (double& z : cement.z) do z = normal(rng); while (std::abs(z) > 3);
   std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa\n");
   for (double content : o.contents) {
-    const Curve c = run_content(s, o, content, cement, rng);
+    const Curve c = run_content(s, o, content, cement);
     std::printf("%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3);
   }
   return 0;

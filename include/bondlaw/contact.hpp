@@ -286,7 +286,7 @@ class ContactLaw {
   }
 
   // Fills the breakage event (with the exact Eq. 13 terms when diagnostics are on).
-  BONDLAW_HOST_DEVICE BONDLAW_COLD void record_breakage(Result& r, const Bond& bond, BondType type,
+  BONDLAW_HOST_DEVICE BONDLAW_COLD void record_breakage(Result& r, [[maybe_unused]] const Bond& bond, BondType type,
                                                         const FailureDiagnostics<T>& f,
                                                         const BondLoads& b) const noexcept {
     r.event.mode = f.mode;
@@ -305,7 +305,6 @@ class ContactLaw {
       if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
       if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
     }
-    (void)bond;
   }
 
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
@@ -437,7 +436,8 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
 }
 
 template <class T, Features F, class ContactShrink>
-BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_serial(Result& r, const Bond& bond, T fn, T Fn,
+BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_serial(Result& r,
+                                                                       [[maybe_unused]] const Bond& bond, T fn, T Fn,
                                                                        const ContactKinematics<T>& k,
                                                                        T Kn_p) const noexcept {
   if constexpr (F.serial) {
@@ -451,14 +451,12 @@ BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_ser
     s.reference_overlap = un0;
     s.bond = BondState::none;
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
-    T Rc = unbonded_radius(k.radius1, k.radius2);
+    [[maybe_unused]] T Rc = unbonded_radius(k.radius1, k.radius2);
     if constexpr (F.modification2) {
       s.slip = T(0);
       s.initial_contact_radius = bond.radius > Rc ? bond.radius : T(0);
       Rc = std::max(Rc, T(s.initial_contact_radius));
     }
-    (void)bond;
-    (void)Rc;
     // The bond's tangential loads pass to the unbonded contact, limited by its peaks.
     s.shear_force = detail::limit_magnitude(s.bond_shear_force, sliding_limit(p.friction, Fn_p));
     s.bond_shear_force = {};

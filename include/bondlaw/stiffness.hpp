@@ -82,8 +82,7 @@ BONDLAW_HOST_DEVICE inline T m_log1p_inverse(T m, T p) noexcept {
 // Diverges like (pi Eb Db n / 2) ln(1/m) as m -> 0 (see BondMaterial::min_slenderness).
 template <class T>
 BONDLAW_HOST_DEVICE inline T bond_normal_stiffness(T Eb, T Db, T m, T n) noexcept {
-  const auto [w, d, p] = detail::bond_shape(m, n);
-  (void)w;
+  [[maybe_unused]] const auto [w, d, p] = detail::bond_shape(m, n);  // w: only Eq. 7 needs it
   T bracket;
   if (p >= T(1)) {
     const T x = T(1) / p;
