@@ -6,6 +6,7 @@ set(BONDLAW_BENCH_ARCH "native" CACHE STRING "-march for bondlaw_bench (native: 
 target_compile_options(bondlaw_bench PRIVATE -march=${BONDLAW_BENCH_ARCH})
 add_executable(accuracy_study accuracy_study.cpp)
 target_link_libraries(accuracy_study PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+target_include_directories(accuracy_study PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
 # Instruction counts need code valgrind can run: no AVX-512.
 add_executable(step_instructions step_instructions.cpp)

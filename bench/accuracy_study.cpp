@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "dem/pair.hpp"
+
 namespace {
 
 using bondlaw::Features;
@@ -24,11 +26,8 @@ constexpr double pi = 3.14159265358979323846;
 template <class T>
 using V = bondlaw::Vec3<T>;
 
-template <class T, Features F>
-struct Body {
-  V<T> x{}, v{}, w{};
-  T R{}, m{}, I{};
-};
+template <class T, Features>
+using Body = dem::Body<T>;
 
 struct Outcome {
   double error = 0, seconds = 0, contact_steps = 0;
@@ -64,16 +63,7 @@ double integrate_pair(PairSetup<T, F>& p, Body<T, F> a, Body<T, F> b, T dt, long
   auto s = p.law.form_bond({}, p.bond, -p.Hb);
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i < steps; ++i) {
-    const auto k = bondlaw::contact_kinematics(a.x, a.v, a.w, a.R, b.x, b.v, b.w, b.R, dt);
-    const auto r = p.law.step(s, p.bond, k);
-    s = r.state;
-    const auto l = bondlaw::sphere_loads(r.loads, k);
-    a.v += l.force1 * (dt / a.m);
-    b.v += l.force2 * (dt / b.m);
-    a.w += l.torque1 * (dt / a.I);
-    b.w += l.torque2 * (dt / b.I);
-    a.x += a.v * dt;
-    b.x += b.v * dt;
+    const auto k = dem::leapfrog_pair(p.law, s, p.bond, a, b, dt);
     observe(i, double(k.overlap + p.Hb), double(a.w.x - b.w.x), double(a.w.z - b.w.z));
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -6,7 +6,7 @@ set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters 
 foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest bondlaw_project_flags)
-  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 

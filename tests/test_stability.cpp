@@ -9,15 +9,14 @@
 #include <cmath>
 #include <vector>
 
+#include "dem/pair.hpp"
+
 namespace {
 
 using V = bondlaw::Vec3<double>;
 using Law = bondlaw::ContactLaw<double>;
 
-struct Body {
-  V x{}, v{}, w{};
-  double R, m, I;
-};
+using Body = dem::Body<double>;
 
 struct Pair {
   Law law;
@@ -58,16 +57,7 @@ struct Pair {
     q.w = {0.3, -0.2, 0.4};
     double worst = 0;
     for (long i = 0; i < steps; ++i) {
-      const auto k = bondlaw::contact_kinematics(p.x, p.v, p.w, p.R, q.x, q.v, q.w, q.R, dt);
-      const auto r = law.step(s, bond, k);
-      s = r.state;
-      const auto l = bondlaw::sphere_loads(r.loads, k);
-      p.v += l.force1 * (dt / p.m);
-      q.v += l.force2 * (dt / q.m);
-      p.w += l.torque1 * (dt / p.I);
-      q.w += l.torque2 * (dt / q.I);
-      p.x += p.v * dt;
-      q.x += q.v * dt;
+      dem::leapfrog_pair(law, s, bond, p, q, dt);
       worst = std::max({worst, bondlaw::norm(q.v - p.v), bondlaw::norm(q.w - p.w) * a.R});
       if (!(worst < 1e3)) return worst;  // grown (or NaN): unstable
     }
