@@ -2,7 +2,7 @@
 # Installs the Debian packages bondlaw needs, only those that are missing.
 # Usage: scripts/setup.sh [extra-package ...]   (run as root on Debian 12)
 set -euo pipefail
-packages=(cmake make g++ clang libeigen3-dev doctest-dev libbenchmark-dev "$@")
+packages=(cmake make g++ clang libclang-rt-14-dev libeigen3-dev doctest-dev libbenchmark-dev "$@")  # clang-rt: sanitizers, libFuzzer
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
