@@ -4,6 +4,7 @@ project(bondlaw VERSION 0.1.0 LANGUAGES CXX
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/BondlawPrograms.cmake)
 
 set(BONDLAW_IS_TOP_LEVEL OFF)
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)

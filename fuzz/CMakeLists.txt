@@ -1,7 +1,6 @@
 # The corpus replay runs in every test build; the libFuzzer target needs clang.
 file(GLOB BONDLAW_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*)
-add_executable(fuzz_replay replay.cpp fuzz_step.cpp)
-target_link_libraries(fuzz_replay PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+bondlaw_program(fuzz_replay replay.cpp fuzz_step.cpp)
 add_test(NAME fuzz_corpus_replay COMMAND fuzz_replay ${BONDLAW_FUZZ_CORPUS})
 
 if(BONDLAW_BUILD_FUZZERS)

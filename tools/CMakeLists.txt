@@ -1,2 +1,1 @@
-add_executable(formula_figures formula_figures.cpp)
-target_link_libraries(formula_figures PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+bondlaw_program(formula_figures formula_figures.cpp)

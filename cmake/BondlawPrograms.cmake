@@ -1,0 +1,28 @@
+# Helpers for the project's own programs and the tests that run them.
+
+# An executable of the project: bondlaw plus the project's warning/sanitizer flags.
+function(bondlaw_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+endfunction()
+
+# A test that runs `program` and passes when its output matches `regex`.
+function(bondlaw_output_test name program regex)
+  if(BONDLAW_BUILD_TESTS)
+    add_test(NAME ${name} COMMAND ${program})
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+  endif()
+endfunction()
+
+# A doctest program (tests/<source>) that runs `program`, whose path it gets as
+# the string macro `macro`; registered as test `name`.
+function(bondlaw_program_test name source program macro)
+  if(BONDLAW_BUILD_TESTS)
+    set(exe test_${name})
+    add_executable(${exe} ${PROJECT_SOURCE_DIR}/tests/${source})
+    target_link_libraries(${exe} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest bondlaw_project_flags)
+    target_compile_definitions(${exe} PRIVATE ${macro}="$<TARGET_FILE:${program}>")
+    add_dependencies(${exe} ${program})
+    add_test(NAME ${name} COMMAND ${exe})
+  endif()
+endfunction()
