@@ -469,3 +469,51 @@ TEST_CASE_TEMPLATE("sphere_loads: force balance and torques about each centre", 
   CHECK(s.torque2.y == doctest::Approx(-1.9 + 0.5));
   CHECK(s.torque2.z == doctest::Approx(0.25));
 }
+
+TEST_CASE_TEMPLATE("step_bond: the bond's share of step, for hosts that supply the unbonded contact", T, float, double) {
+  using Law = bondlaw::ContactLaw<T>;
+  const Law law;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<T> u(T(-1), T(1));
+  for (const T Hb : {T(0), T(0.05) * Db}) {
+    CAPTURE(Hb);
+    const auto bond = law.make_bond(R0<T>, R0<T>, Db, Hb);
+    bondlaw::ContactKinematics<T> k;
+    k.normal = {0, 0, 1};
+    k.radius1 = k.radius2 = R0<T>;
+    k.dt = T(1e-7);
+    k.overlap = Hb > 0 ? -Hb : T(1e-7);  // a parallel bond forms on a loaded contact
+    typename Law::State whole = law.form_bond({}, bond, k.overlap), share = whole, contact{};
+    const T step_size = T(2e-9);
+    bool broke = false;
+    for (int i = 0; i < 20000 && !broke; ++i) {
+      const Vec3<T> d{u(rng) * step_size, T(0.5) * step_size, u(rng) * step_size};
+      k.overlap += d.z * T(0.1);
+      k.contact_velocity = d * (T(1) / k.dt);
+      k.relative_angular_velocity = Vec3<T>{u(rng), T(1), u(rng)} * (step_size / Db / k.dt);
+      k.frame_rotation = Vec3<T>{u(rng), u(rng), u(rng)} * T(1e-4);
+      const auto full = law.step(whole, bond, k);
+      const auto part = law.step_bond(share, bond, k);
+      auto expected = part.loads;
+      if (Hb == 0) {  // parallel: the unbonded contact on its own, plus the bond
+        const auto c = law.step(contact, k);
+        contact = c.state;
+        expected.force += c.loads.force;
+        expected.moment += c.loads.moment;
+        expected.normal_force += c.loads.normal_force;
+      }
+      REQUIRE(part.event.mode == full.event.mode);
+      const T scale = bondlaw::norm(full.loads.force) + T(1e-12);
+      CHECK(bondlaw::norm(expected.force - full.loads.force) <= T(64) * test::eps<T> * scale);
+      CHECK(std::abs(expected.normal_force - full.loads.normal_force) <= T(64) * test::eps<T> * scale);
+      CHECK(bondlaw::norm(expected.moment - full.loads.moment) <=
+            T(64) * test::eps<T> * (bondlaw::norm(full.loads.moment) + scale * Db));
+      broke = full.event.occurred();
+      if (broke) CHECK(part.state.bond == BondState::none);
+      whole = full.state;
+      share = part.state;
+    }
+    CHECK(broke);  // the path ends in breakage
+  }
+}

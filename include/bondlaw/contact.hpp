@@ -210,13 +210,27 @@ class ContactLaw {
                                                 const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
-    return step_impl<true>(state, &bond, k);
+    return step_impl<true, true>(state, &bond, k);
+  }
+
+  // The bond's share only, for a host whose own contact model supplies the
+  // unbonded contact (LAMMPS pair granular, say): a parallel bond gives its
+  // Table 2 springs alone (the unbonded history in `state` is left as it is);
+  // an intact serial bond is the whole contact, as in step(). On breakage the
+  // state is the post-failure one, as in step(): a parallel bond is gone with
+  // zero loads; a serial bond's loads are those of the post-failure contact
+  // (Modification 1), which step(state, k) carries on.
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_bond(const State& state, const Bond& bond,
+                                                     const ContactKinematics<T>& k) const noexcept
+    requires(F.bonds)
+  {
+    return step_impl<true, false>(state, &bond, k);
   }
 
   // One step of a contact that has no bond constants (never bonded, or its
   // bond is gone). A state still marked bonded is stepped as unbonded.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
-    return step_impl<false>(state, nullptr, k);
+    return step_impl<false, true>(state, nullptr, k);
   }
 
   // Table 1 stiffnesses of the unbonded contact at harmonic radius R; Rc from
@@ -256,7 +270,7 @@ class ContactLaw {
     return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
   }
 
-  template <bool WithBond>
+  template <bool WithBond, bool WithUnbonded>
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
 
   // The loads of the bond springs (Table 2, or the series springs) after this step's increments.
@@ -320,7 +334,7 @@ class ContactLaw {
 };
 
 template <class T, Features F, class ContactShrink>
-template <bool WithBond>
+template <bool WithBond, bool WithUnbonded>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_impl(const State& before, const Bond* bond,
                                                                      const ContactKinematics<T>& k) const noexcept
     -> Result {
@@ -338,7 +352,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
   const T gain = detail::frame_gain(half_rotation);
   const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
-  if (bond_state != BondState::serial) {
+  if (WithUnbonded && bond_state != BondState::serial) {
     s.shear_force = turn(s.shear_force);
     if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
   }
@@ -355,8 +369,8 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   [[maybe_unused]] const Vec3<T> roll_increment = (k.relative_angular_velocity - n * twist_rate) * k.dt;
   [[maybe_unused]] const T twist_increment = twist_rate * k.dt;
 
-  const T R = harmonic_mean_radius(k.radius1, k.radius2);
-  const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
+  [[maybe_unused]] const T R = harmonic_mean_radius(k.radius1, k.radius2);
+  [[maybe_unused]] const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
 
   // Serial bond, intact: one set of series springs, locked (no slider,
   // roller or twister), tension transmitted.
@@ -379,30 +393,32 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   }
 
   // Unbonded contact, Table 1 (alone, or beside an intact parallel bond).
-  T un0 = T(0);
-  if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
-  const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
-  const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-  s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-  r.loads.force = n * Fn_p + s.shear_force;
-  r.loads.normal_force = Fn_p;
-  if constexpr (F.rolling || F.twisting) {
-    T Rc = contact_radius(p.contact_size_factor, R);
-    if constexpr (F.modification2) {
-      if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
-        s.slip += norm(shear_increment);
-        Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
+  if constexpr (WithUnbonded) {
+    T un0 = T(0);
+    if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
+    const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
+    const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
+    s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
+    r.loads.force = n * Fn_p + s.shear_force;
+    r.loads.normal_force = Fn_p;
+    if constexpr (F.rolling || F.twisting) {
+      T Rc = contact_radius(p.contact_size_factor, R);
+      if constexpr (F.modification2) {
+        if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
+          s.slip += norm(shear_increment);
+          Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
+        }
       }
-    }
-    if constexpr (F.rolling) {
-      s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
-                                                 rolling_limit(p.crushing_factor, Fn_p, Rc));
-      r.loads.moment = s.rolling_moment;
-    }
-    if constexpr (F.twisting) {
-      s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
-                                              twisting_limit(p.friction, Fn_p, Rc));
-      r.loads.moment += n * s.twisting_moment;
+      if constexpr (F.rolling) {
+        s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+                                                   rolling_limit(p.crushing_factor, Fn_p, Rc));
+        r.loads.moment = s.rolling_moment;
+      }
+      if constexpr (F.twisting) {
+        s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                                twisting_limit(p.friction, Fn_p, Rc));
+        r.loads.moment += n * s.twisting_moment;
+      }
     }
   }
 
