@@ -5,7 +5,7 @@
 // bonded_pair --bond serial|parallel
 //             --path tension|compression|shear|rolling|twisting|shear+rolling|shear+twisting
 //             [--radius R] [--beta-b B] [--gap Hb] [--eb-over-ep X] [--sigma-c S] [--sigma-t S]
-//             [--normal-force F] [--steps N] [--csv FILE]
+//             [--normal-force F] [--steps N] [--increment X] [--csv FILE]
 //
 // Defaults: the paper's basic set, R = 1e-4 m, beta_b = 0.29, gap 0 (parallel)
 // or 0.05 Db (serial), no normal force. `at` is the imposed normal
@@ -13,7 +13,8 @@
 // combined paths, which turn by 2/Db rad per metre of shear) or rotation
 // (rolling, twisting). The imposed increment is the hand estimate of the
 // breaking value divided by --steps (default 2000), so breakage comes after
-// about that many steps wherever it really is.
+// about that many steps wherever it really is. --increment imposes X per step
+// instead (tests use it to keep breakage away from a step boundary).
 #include <bondlaw/bondlaw.hpp>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,7 @@ struct Options {
   std::string bond = "parallel", path = "shear", csv;
   double radius = 1e-4, beta_b = 0.29, gap = -1, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, normal_force = 0;
   long steps = 2000;
+  double increment = 0;  // 0: the hand estimate / steps
 };
 
 Options parse(int argc, char** argv) {
@@ -49,10 +51,12 @@ Options parse(int argc, char** argv) {
     else if (a == "--sigma-t") o.sigma_t = std::stod(v);
     else if (a == "--normal-force") o.normal_force = std::stod(v);
     else if (a == "--steps") o.steps = std::stol(v);
+    else if (a == "--increment") o.increment = std::stod(v);
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.bond != "parallel" && o.bond != "serial") throw std::invalid_argument("--bond must be serial or parallel");
   if (o.steps < 10) throw std::invalid_argument("--steps must be at least 10");
+  if (!(o.increment >= 0)) throw std::invalid_argument("--increment must be >= 0 (0: the hand estimate)");
   return o;
 }
 
@@ -98,7 +102,7 @@ int main(int argc, char** argv) try {
   } else {
     throw std::invalid_argument("unknown --path " + p);
   }
-  const double increment = estimate / static_cast<double>(o.steps);
+  const double increment = o.increment > 0 ? o.increment : estimate / static_cast<double>(o.steps);
 
   std::FILE* csv = o.csv.empty() ? stdout : std::fopen(o.csv.c_str(), "w");
   if (!csv) throw std::runtime_error("cannot write " + o.csv);
@@ -123,12 +127,12 @@ int main(int argc, char** argv) try {
     state = r.state;
     const double imposed = increment * static_cast<double>(i);
     if (i % every == 0 || r.event.occurred())
-      std::fprintf(csv, "%ld,%.10e,%.10e,%.10e,%.10e,%.10e\n", i, imposed, r.loads.normal_force, r.loads.force.x,
+      std::fprintf(csv, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g\n", i, imposed, r.loads.normal_force, r.loads.force.x,
                    r.loads.moment.y, r.loads.moment.z);
     if (r.event.occurred()) {
       if (csv != stdout) std::fclose(csv);
       const auto& d = r.event.diagnostics;
-      std::printf("broken mode=%s at=%.10e fn=%.10e fs2=%.10e fr2=%.10e ft2=%.10e\n", bondlaw::to_string(r.event.mode),
+      std::printf("broken mode=%s at=%.17g fn=%.17g fs2=%.17g fr2=%.17g ft2=%.17g\n", bondlaw::to_string(r.event.mode),
                   imposed, r.event.fn, d.fs2, d.fr2, d.ft2);
       return 0;
     }

@@ -1,0 +1,88 @@
+// bond_style bondlaw: the bonded part of the Shen, Jiang & Thornton (2016)
+// model in LAMMPS. Table 2 springs in all four directions (parallel bonds) or
+// the series springs (serial bonds), coupled failure every step, Modification
+// 1 for serial bonds, breakage events gathered to one file. The unbonded
+// contact is LAMMPS's pair granular (integrations/lammps/README.md maps it to
+// Table 1). Per-bond state lives in a per-atom array of fix property/atom, so
+// it migrates with its atom across MPI ranks.
+//
+//   bond_style bondlaw [youngs Ep] [stiffness_ratio xi] [friction mu]
+//                      [contact_size beta_c] [crushing f_c] [crushed_fn f]
+//                      [geometry FILE] [events FILE] [flush N]
+//   bond_coeff T Eb nu_b sigma_c sigma_t beta_b    (a bond type)
+//   bond_coeff T post_failure                      (broken serial bonds under Modification 1)
+#pragma once
+
+#include <bondlaw/bondlaw.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "bond.h"
+
+namespace LAMMPS_NS {
+
+class BondBondlaw : public Bond {
+ public:
+  using Law = bondlaw::ContactLaw<double>;
+
+  explicit BondBondlaw(LAMMPS *lmp);
+  ~BondBondlaw() override;
+
+  void settings(int narg, char **arg) override;
+  void coeff(int narg, char **arg) override;
+  void init_style() override;
+  void compute(int eflag, int vflag) override;
+  double equilibrium_distance(int type) override;
+  void write_restart(FILE *fp) override;
+  void read_restart(FILE *fp) override;
+  void write_restart_settings(FILE *fp) override;
+  void read_restart_settings(FILE *fp) override;
+  double single(int type, double rsq, int i, int j, double &fforce) override;
+
+  // One bond's history as stored in the per-atom array, one slot per bond of the atom.
+  struct Record {
+    bondlaw::ContactState<double> state;
+    bondlaw::BondConstants<double> bond;
+    double gap;     // Hb at formation [m]
+    double formed;  // 0 until the bond's constants are built
+  };
+  static constexpr int record_doubles = int(sizeof(Record) / sizeof(double));
+  static_assert(sizeof(Record) % sizeof(double) == 0);
+
+ private:
+  // Material of one bond type (bond_coeff), or the post-failure marker.
+  struct TypeCoefficients {
+    double youngs_modulus = 0, poisson_ratio = 0, compressive_strength = 0, tensile_strength = 0, beta_b = 0;
+    bool post_failure = false;
+  };
+  struct Event {
+    double step, tag1, tag2, mode, type, fn, fs2, fr2, ft2, normal_force;
+  };
+  static constexpr int event_doubles = int(sizeof(Event) / sizeof(double));
+
+  void allocate();
+  void build_laws();
+  void read_geometry();
+  int slot_of(int atom, tagint partner) const;
+  double *record_of(int atom, int slot);
+  void switch_type(int n, int i1, int slot1, int i2, int new_type);
+  void flush_events();
+
+  bondlaw::ParticleParameters<double>::Values particle_{};
+  double crushed_fn_ = 0.9;
+  std::string geometry_file_, events_file_;
+  long flush_every_ = 1000;
+  std::vector<TypeCoefficients> coefficients_;  // by bond type, 1-based
+  std::vector<Law> laws_;                       // by bond type, 1-based (index 0 unused)
+  std::unordered_map<std::uint64_t, std::pair<double, double>> geometry_;  // (tag, tag) -> (Db, Hb)
+  std::vector<Event> pending_;                                             // events not yet written
+  FILE *events_ = nullptr;                                                 // rank 0 only
+  int state_index_ = -1;                                                   // the per-atom array
+  std::string fix_id_ = "BONDLAW_STATE";
+};
+
+}  // namespace LAMMPS_NS
