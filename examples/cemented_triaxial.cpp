@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "dem/dem.hpp"
+#include "dem/sample.hpp"
 
 namespace {
 
@@ -63,7 +64,7 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-constexpr double pi = 3.14159265358979323846;
+using dem::pi;
 constexpr double density = 2650, density_scaling = 1e3;  // quasi-static: masses scaled up (documented)
 
 dem::Law make_law(const Options& o, double friction) {
@@ -72,55 +73,6 @@ dem::Law make_law(const Options& o, double friction) {
                                                 .compressive_strength = o.sigma_c,
                                                 .tensile_strength = o.sigma_t});
   return dem::Law(particle, material);
-}
-
-// Random non-overlapping spheres (radii 0.08-0.12 mm) in a loose 1 x 1 x 2 box.
-Simulation generate(const Options& o, const dem::Law& law, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> radius(0.8e-4, 1.2e-4), u(0, 1);
-  std::vector<Sphere> s;
-  double solid = 0;
-  std::vector<double> radii(static_cast<unsigned>(std::clamp(o.spheres, 2, 1000000)));
-  for (double& r : radii) r = radius(rng), solid += 4.0 / 3 * pi * r * r * r;
-  const double width = std::cbrt(solid / 0.22 / 2);  // solid fraction 0.22 at the start
-  const V low{0, 0, 0}, high{width, width, 2 * width};
-  for (double r : radii) {
-    for (int attempt = 0; attempt < 100000; ++attempt) {
-      const V x{r + u(rng) * (width - 2 * r), r + u(rng) * (width - 2 * r), r + u(rng) * (2 * width - 2 * r)};
-      bool free = true;
-      for (const Sphere& t : s)
-        if (bondlaw::squared_norm(t.x - x) < (t.radius + r) * (t.radius + r)) free = false;
-      if (!free) continue;
-      Sphere p;
-      p.x = x;
-      p.radius = r;
-      p.mass = density_scaling * density * 4.0 / 3 * pi * r * r * r;
-      p.inertia = 0.4 * p.mass * r * r;
-      s.push_back(p);
-      break;
-    }
-  }
-  Simulation sim(law, std::move(s), low, high);
-  sim.skin = 0.4 * sim.mean_radius();
-  return sim;
-}
-
-double solid_fraction(const Simulation& s) {
-  double v = 0;
-  for (const Sphere& p : s.spheres) v += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
-  return v / s.volume();
-}
-
-// Strain-controlled compaction: all walls move in at a fixed speed (a
-// thousandth of a radius per step) until the solid fraction reaches `target`
-// (wall stresses of a loose gas of spheres are too noisy to stop on).
-void compact(Simulation& s, double target, long max_steps) {
-  const double speed = 1e-3 * s.mean_radius() / s.dt;
-  for (long i = 0; i < max_steps && solid_fraction(s) < target; ++i) {
-    s.wall_velocity_low = {speed, speed, 2 * speed};
-    s.wall_velocity_high = {-speed, -speed, -2 * speed};
-    s.step();
-  }
-  s.wall_velocity_low = s.wall_velocity_high = V{};
 }
 
 // Servo every axis to `stress` until all three agree within 1 % (or the step budget ends).
@@ -238,10 +190,10 @@ int main(int argc, char** argv) try {
   std::mt19937_64 rng(o.seed);
   std::printf("cemented_triaxial: %d spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
               o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
-  Simulation s = generate(o, make_law(o, 0.1), rng);
+  Simulation s = dem::loose_packing(make_law(o, 0.1), o.spheres, density_scaling * density, rng);
   s.dt = 0.2 * s.critical_time_step();
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
-    compact(s, 1.0, o.profile_steps);
+    dem::compact(s, 1.0, o.profile_steps);
     const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
     std::printf("profile over %ld compaction steps: %.1f us per step, %zu pairs, %.2e contact-steps/s; law %.0f %%, "
                 "neighbour search %.0f %%, walls and integration %.0f %%\n",
@@ -249,12 +201,12 @@ int main(int argc, char** argv) try {
                 100 * s.seconds_law / total, 100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total);
     return 0;
   }
-  compact(s, 0.5, 400000);  // friction 0.1 while packing: a medium-dense sample
+  dem::compact(s, 0.5, 400000);  // friction 0.1 while packing: a medium-dense sample
   consolidate(s, 50e3, 100000);
   s.law_ = make_law(o, 0.5);
   consolidate(s, 50e3, 20000);
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
-              (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / solid_fraction(s) - 1);
+              (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / dem::solid_fraction(s) - 1);
   Cementation cement;
   std::normal_distribution<double> normal;
   cement.z.resize(s.pairs.size() * 4 + 1024);

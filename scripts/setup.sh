@@ -2,7 +2,8 @@
 # Installs the Debian packages bondlaw needs, only those that are missing.
 # Usage: scripts/setup.sh [extra-package ...]   (run as root on Debian 12)
 set -euo pipefail
-packages=(cmake make g++ clang libclang-rt-14-dev libeigen3-dev doctest-dev libbenchmark-dev "$@")  # clang-rt: sanitizers, libFuzzer
+packages=(cmake make g++ clang libclang-rt-14-dev libeigen3-dev doctest-dev libbenchmark-dev  # clang-rt: sanitizers, libFuzzer
+          liblammps-dev libfmt-dev libopenmpi-dev openmpi-bin "$@")                          # the LAMMPS integration
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

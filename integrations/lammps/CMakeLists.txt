@@ -13,3 +13,27 @@ add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# The sample generator uses only the library and the reference integrator.
+find_package(OpenMP COMPONENTS CXX)
+bondlaw_program(make_sample make_sample.cpp)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(make_sample PRIVATE OpenMP::OpenMP_CXX)
+endif()
+
+if(BONDLAW_BUILD_TESTS)
+  set(deck_dir ${CMAKE_CURRENT_SOURCE_DIR})
+  if(TARGET bonded_pair)
+    add_test(NAME lammps_bonded_pair
+             COMMAND bash ${deck_dir}/tests/bonded_pair.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:bonded_pair>
+                     ${deck_dir}/in.bonded_pair ${CMAKE_CURRENT_BINARY_DIR}/test_bonded_pair)
+  endif()
+  if(BONDLAW_MPIEXEC)
+    add_test(NAME lammps_sample_ranks
+             COMMAND bash ${deck_dir}/tests/sample_ranks.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:make_sample>
+                     ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_sample_ranks)
+    set_tests_properties(lammps_sample_ranks PROPERTIES TIMEOUT 300)
+  else()
+    message(STATUS "bondlaw: no mpirun found: skipping the LAMMPS MPI test")
+  endif()
+endif()

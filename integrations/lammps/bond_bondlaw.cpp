@@ -56,7 +56,18 @@ double number(Error *error, const std::string &what, const char *text) {
 
 }  // namespace
 
+namespace {
+Fix *make_prune_fix(LAMMPS *lmp, int narg, char **arg) { return new FixBondlawPrune(lmp, narg, arg); }
+}  // namespace
+
+int FixBondlawPrune::setmask() { return FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR; }
+
+void FixBondlawPrune::pre_neighbor() {
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->prune_broken_bonds();
+}
+
 BondBondlaw::BondBondlaw(LAMMPS *lmp) : Bond(lmp) {
+  (*modify->fix_map)["bondlaw/prune"] = &make_prune_fix;
   writedata = 0;
   laws_.emplace_back();  // index 0: bond type 0 (broken) is never stepped
 }
@@ -184,6 +195,7 @@ void BondBondlaw::init_style() {
   const int columns = atom->bond_per_atom * record_doubles;
   if (modify->find_fix(fix_id_) < 0)
     modify->add_fix(fix_id_ + " all property/atom d2_bondlaw_state " + std::to_string(columns) + " ghost no");
+  if (modify->find_fix(prune_fix_id_) < 0) modify->add_fix(prune_fix_id_ + " all bondlaw/prune");
   int is_double = 0, cols = 0;
   state_index_ = atom->find_custom("bondlaw_state", is_double, cols);
   if (state_index_ < 0 || !is_double || cols != columns)
@@ -194,6 +206,25 @@ void BondBondlaw::init_style() {
     if (!events_) fail_one(error, "bond_style bondlaw: cannot write events file " + events_file_);
     std::fprintf(events_, "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force\n");
     std::fflush(events_);
+  }
+}
+
+void BondBondlaw::prune_broken_bonds() {
+  for (int i = 0; i < atom->nlocal; ++i) {
+    int kept = 0;
+    const int count = atom->num_bond[i];
+    for (int m = 0; m < count; ++m) {
+      if (atom->bond_type[i][m] <= 0) continue;
+      if (kept != m) {
+        atom->bond_type[i][kept] = atom->bond_type[i][m];
+        atom->bond_atom[i][kept] = atom->bond_atom[i][m];
+        std::memcpy(record_of(i, kept), record_of(i, m), sizeof(Record));
+      }
+      ++kept;
+    }
+    pruned_ += count - kept;
+    for (int m = kept; m < count; ++m) std::memset(record_of(i, m), 0, sizeof(Record));  // free slots: unformed
+    atom->num_bond[i] = kept;
   }
 }
 
@@ -348,6 +379,10 @@ void BondBondlaw::flush_events() {
   }
   MPI_Gatherv(pending_.data(), mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, world);
   pending_.clear();
+  long pruned = 0;  // keep LAMMPS's bond count in step with the dropped bonds (stored twice with newton_bond off)
+  MPI_Allreduce(&pruned_, &pruned, 1, MPI_LONG, MPI_SUM, world);
+  atom->nbonds -= force->newton_bond ? pruned : pruned / 2;
+  pruned_ = 0;
   if (comm->me != 0 || !events_) return;
   std::sort(all.begin(), all.end(), [](const Event &p, const Event &q) {
     return std::tie(p.step, p.tag1, p.tag2) < std::tie(q.step, q.tag1, q.tag2);

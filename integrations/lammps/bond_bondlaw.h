@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "bond.h"
+#include "fix.h"
 
 namespace LAMMPS_NS {
 
@@ -53,6 +54,11 @@ class BondBondlaw : public Bond {
   static constexpr int record_doubles = int(sizeof(Record) / sizeof(double));
   static_assert(sizeof(Record) % sizeof(double) == 0);
 
+  // Drops switched-off bonds (type <= 0) from the owned atoms' bond lists,
+  // with their records, before LAMMPS rebuilds its bond list: its all-bonds
+  // builder would otherwise stop on a broken bond whose atoms drifted apart.
+  void prune_broken_bonds();
+
  private:
   // Material of one bond type (bond_coeff), or the post-failure marker.
   struct TypeCoefficients {
@@ -82,7 +88,18 @@ class BondBondlaw : public Bond {
   std::vector<Event> pending_;                                             // events not yet written
   FILE *events_ = nullptr;                                                 // rank 0 only
   int state_index_ = -1;                                                   // the per-atom array
-  std::string fix_id_ = "BONDLAW_STATE";
+  long pruned_ = 0;                                                        // bonds dropped since the last flush
+  std::string fix_id_ = "BONDLAW_STATE", prune_fix_id_ = "BONDLAW_PRUNE";
+};
+
+// fix bondlaw/prune (added by bond_style bondlaw): calls prune_broken_bonds() before each neighbour build.
+class FixBondlawPrune : public Fix {
+ public:
+  FixBondlawPrune(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {}
+  int setmask() override;
+  void setup_pre_neighbor() override { pre_neighbor(); }
+  void pre_neighbor() override;
+  void min_pre_neighbor() override { pre_neighbor(); }
 };
 
 }  // namespace LAMMPS_NS

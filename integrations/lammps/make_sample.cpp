@@ -1,0 +1,139 @@
+// make_sample: a cemented sample for LAMMPS, made with the project's own
+// reference integrator (examples/dem): a loose random packing of N spheres
+// compacted by the walls, then bonds assigned as in Section 3 (beta_b from
+// Eq. 16, slenderness limit m0; parallel at contact, serial across a gap).
+// Writes, into --out DIR:
+//   sample.data      LAMMPS data file (atom_style hybrid sphere bond), one bond type
+//   sample.geometry  atom1 atom2 Db Hb, one line per bond (bond_style bondlaw geometry)
+//   sample.in        variables for the deck: time step, pair granular coefficients
+//                    mapped from Table 1 at the mean radius, box and layer heights
+//
+// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--out DIR]
+#include <cstdio>
+#include <exception>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "../../examples/dem/dem.hpp"
+#include "../../examples/dem/sample.hpp"
+
+namespace {
+
+struct Options {
+  int spheres = 300;
+  unsigned seed = 3;
+  double beta0 = 0.29, w = 0.2, m0 = 0.1;
+  std::string out = ".";
+};
+
+Options parse(int argc, char **argv) {
+  Options o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--spheres") o.spheres = std::stoi(v);
+    else if (a == "--seed") o.seed = unsigned(std::stoul(v));
+    else if (a == "--beta0") o.beta0 = std::stod(v);
+    else if (a == "--w") o.w = std::stod(v);
+    else if (a == "--m0") o.m0 = std::stod(v);
+    else if (a == "--out") o.out = v;
+    else throw std::invalid_argument("unknown option " + a);
+  }
+  if (argc % 2 == 0) throw std::invalid_argument("options come in pairs: --name value");
+  if (o.spheres < 2) throw std::invalid_argument("--spheres must be at least 2");
+  return o;
+}
+
+std::FILE *open(const std::string &path) {
+  std::FILE *f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) try {
+  const Options o = parse(argc, argv);
+  constexpr double density = 2650e3;  // quartz x 1e3: quasi-static mass scaling, as in cemented_triaxial
+  std::mt19937_64 rng(o.seed);
+  const bondlaw::ParticleParameters<double> packing({.friction = 0.1});
+  dem::Simulation sim = dem::loose_packing(dem::Law(packing), o.spheres, density, rng);
+  sim.dt = 0.2 * sim.critical_time_step();
+  dem::compact(sim, 0.6, 400000);  // just past jamming at friction 0.1: most neighbours touch
+  for (int i = 0; i < 20000; ++i) {  // servo the walls to a light 10 kPa: the sample is nearly unloaded when freed
+    for (int axis = 0; axis < 3; ++axis) dem::servo(sim, axis, 10e3);
+    sim.step();
+  }
+  sim.wall_velocity_low = sim.wall_velocity_high = dem::V{};
+  sim.law_ = dem::Law{};  // the paper's basic set from here on (friction 0.5), as bond_style bondlaw's defaults
+
+  // Bonds: every neighbour-list pair whose drawn Db gives m = Hb/Db within [0, m0].
+  struct BondLine {
+    std::size_t i, j;
+    double Db, Hb;
+  };
+  std::vector<BondLine> bonds;
+  std::normal_distribution<double> normal;
+  sim.assign_bonds([&](const dem::Pair &p, double gap) {
+    const dem::Sphere &a = sim.spheres[p.i], &b = sim.spheres[p.j];
+    double z = 0;
+    do z = normal(rng);
+    while (std::abs(z) > 3);  // Eq. 16 is truncated at three standard deviations (w)
+    const double beta_b = std::clamp(o.beta0 + o.w * z / 3, 1e-3, 1.0);
+    const double Db = bondlaw::bond_diameter(beta_b, 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius));  // Eq. 15
+    const double Hb = std::max(gap, 0.0);
+    if (Hb / Db > o.m0) return 0.0;
+    bonds.push_back({p.i, p.j, Db, Hb});
+    return Db;
+  });
+
+  const double R = sim.mean_radius();
+  const auto &pp = sim.law_.particle().values();
+  const double kn = bondlaw::particle_normal_stiffness(pp.youngs_modulus, R), kt = kn / pp.stiffness_ratio;
+  const double Rc = bondlaw::contact_radius(pp.contact_size_factor, R);
+  // pair granular's rolling spring acts on R_eff (dtheta) with R_eff = R/2 for equal spheres, and its
+  // torque is R_eff times the rolling force: k_roll = Kr,p / R_eff^2, mu_roll = (0.25 f_c Rc) / R_eff.
+  const double R_eff = R / 2, k_roll = bondlaw::particle_rolling_stiffness(kn, Rc) / (R_eff * R_eff);
+  const double mu_roll = 0.25 * pp.crushing_factor * Rc / R_eff;
+  const double k_twist = bondlaw::particle_twisting_stiffness(kt, Rc), mu_twist = 0.65 * pp.friction * Rc;
+
+  // Sample coordinates: the box the walls left, padded so that LAMMPS's fixed boundaries hold every sphere.
+  const double pad = 4 * R;
+  std::FILE *data = open(o.out + "/sample.data");
+  std::fprintf(data, "cemented sample by bondlaw make_sample: %d spheres, %zu bonds, seed %u\n\n", o.spheres,
+               bonds.size(), o.seed);
+  std::fprintf(data, "%zu atoms\n%zu bonds\n1 atom types\n1 bond types\n\n", sim.spheres.size(), bonds.size());
+  std::fprintf(data, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad,
+               sim.high.x + pad, sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
+  std::fprintf(data, "Atoms # hybrid\n\n");
+  for (std::size_t i = 0; i < sim.spheres.size(); ++i) {
+    const dem::Sphere &s = sim.spheres[i];
+    std::fprintf(data, "%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
+  }
+  std::fprintf(data, "\nBonds\n\n");
+  for (std::size_t n = 0; n < bonds.size(); ++n)
+    std::fprintf(data, "%zu 1 %zu %zu\n", n + 1, bonds[n].i + 1, bonds[n].j + 1);
+  std::fclose(data);
+
+  std::FILE *geometry = open(o.out + "/sample.geometry");
+  std::fprintf(geometry, "# atom1 atom2 Db Hb [m]\n");
+  for (const BondLine &b : bonds) std::fprintf(geometry, "%zu %zu %.17g %.17g\n", b.i + 1, b.j + 1, b.Db, b.Hb);
+  std::fclose(geometry);
+
+  std::FILE *in = open(o.out + "/sample.in");
+  std::fprintf(in, "# written by make_sample: include after read_data\n");
+  std::fprintf(in, "variable dt equal %.17g\n", 0.2 * sim.critical_time_step());
+  std::fprintf(in, "variable kn equal %.17g\nvariable kt equal %.17g\n", kn, kt);
+  std::fprintf(in, "variable k_roll equal %.17g\nvariable mu_roll equal %.17g\n", k_roll, mu_roll);
+  std::fprintf(in, "variable k_twist equal %.17g\nvariable mu_twist equal %.17g\n", k_twist, mu_twist);
+  std::fprintf(in, "variable bottom equal %.17g\nvariable top equal %.17g\n", sim.low.z + 2 * R, sim.high.z - 2 * R);
+  std::fprintf(in, "variable area equal %.17g\nvariable height equal %.17g\n",
+               (sim.high.x - sim.low.x) * (sim.high.y - sim.low.y), sim.high.z - sim.low.z);
+  std::fclose(in);
+  std::printf("%d spheres, %zu bonds (void ratio %.3f) in %s\n", o.spheres, bonds.size(),
+              1 / dem::solid_fraction(sim) - 1, o.out.c_str());
+  return 0;
+} catch (const std::exception &e) {
+  std::fprintf(stderr, "make_sample: %s\n", e.what());
+  return 2;
+}
