@@ -8,33 +8,39 @@ lmp=$1 pair=$2 deck=$3 work=$4
 mkdir -p "$work" && cd "$work"
 R=1e-4 dt=1e-8 beta=0.29
 failures=0
+cases=()
 for bond in parallel serial; do
-  for path in tension compression shear rolling twisting shear+rolling shear+twisting; do
-    tag=$bond-${path/+/_}
+  for path in tension compression shear rolling twisting shear+rolling shear+twisting; do cases+=("$bond $path 0"); done
+done
+# Modification 1: a serial bond sheared off under a held compressive force goes on as a
+# post-failure contact carrying the same normal force (checked below, after the event).
+cases+=("serial shear 0.02")
+for case in "${cases[@]}"; do
+    read -r bond path held <<<"$case"
+    tag=$bond-${path/+/_}-$held
     # The hand estimate lands exactly on the strength for the linear paths:
     # 1999.5 steps of it put breakage half an increment before step 2000.
-    "$pair" --bond "$bond" --path "$path" --csv "$tag.csv" >/dev/null
+    "$pair" --bond "$bond" --path "$path" --normal-force "$held" --csv "$tag.csv" >/dev/null
     inc=$(tail -1 "$tag.csv" | awk -F, '{printf "%.17g", $2 / $1 * 2000 / 1999.5}')
-    line=$("$pair" --bond "$bond" --path "$path" --increment "$inc" --csv "$tag.csv")
+    line=$("$pair" --bond "$bond" --path "$path" --normal-force "$held" --increment "$inc" --csv "$tag.csv")
     read -r step imposed <<<"$(tail -1 "$tag.csv" | awk -F, '{print $1, $2}')"
     # Rates that reproduce bonded_pair's imposed increments through the kinematics helper.
-    vars=$(awk -v R=$R -v dt=$dt -v beta=$beta -v bond=$bond -v path=$path -v step="$step" -v imposed="$imposed" 'BEGIN {
-      Db = beta * 2 * R; Hb = (bond == "serial") ? 0.05 * Db : 0; arm = R + Hb / 2
-      s = imposed / step / dt; turn = 2 / Db
-      v2z = 0; w1x = w1y = w1z = w2x = w2y = w2z = 0
+    read -r Db Hb v2z shear roll twist <<<"$(awk -v R=$R -v dt=$dt -v beta=$beta -v bond=$bond -v path=$path \
+        -v step="$step" -v imposed="$imposed" 'BEGIN {
+      Db = beta * 2 * R; Hb = (bond == "serial") ? 0.05 * Db : 0
+      s = imposed / step / dt; turn = 2 / Db; v2z = shear = roll = twist = 0
       if (path == "tension") v2z = s
       else if (path == "compression") v2z = -s
-      else if (path == "shear") { w1y = w2y = s / (2 * arm) }
-      else if (path == "rolling") { w1y = s / 2; w2y = -s / 2 }
-      else if (path == "twisting") { w1z = s / 2; w2z = -s / 2 }
-      else if (path == "shear+rolling") { r = turn * s; w1y = (s / arm + r) / 2; w2y = (s / arm - r) / 2 }
-      else if (path == "shear+twisting") { w1y = w2y = s / (2 * arm); w1z = turn * s / 2; w2z = -turn * s / 2 }
-      printf "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", Db, Hb, v2z, w1x, w1y, w1z, w2x, w2y, w2z }')
-    read -r Db Hb v2z w1x w1y w1z w2x w2y w2z <<<"$vars"
+      else if (path == "shear") shear = s
+      else if (path == "rolling") roll = s
+      else if (path == "twisting") twist = s
+      else if (path == "shear+rolling") { shear = s; roll = turn * s }
+      else if (path == "shear+twisting") { shear = s; twist = turn * s }
+      printf "%.17g %.17g %.17g %.17g %.17g %.17g", Db, Hb, v2z, shear, roll, twist }')"
     echo "1 2 $Db $Hb" >"$tag.geometry"
     "$lmp" -in "$deck" -log "$tag.log" -screen none -var radius $R -var Hb "$Hb" -var geometry "$tag.geometry" \
-      -var events "$tag.events" -var steps $((step + 2)) -var v2z "$v2z" -var w1x "$w1x" -var w1y "$w1y" \
-      -var w1z "$w1z" -var w2x "$w2x" -var w2y "$w2y" -var w2z "$w2z"
+      -var events "$tag.events" -var steps $((step + 2)) -var v2z "$v2z" -var shear_rate "$shear" \
+      -var roll_rate "$roll" -var twist_rate "$twist" -var held_force "$held"
     event=$(sed -n 2p "$tag.events")
     if ! result=$(awk -v ref="$line" -v step="$step" -v ev="$event" 'BEGIN {
         n = split(ev, e, " "); split(ref, r, "[ =]")
@@ -55,6 +61,11 @@ for bond in parallel serial; do
     else
       echo "ok   $tag: $result"
     fi
-  done
+    if [ "$held" != 0 ]; then  # no jump of the normal force on sphere 2 across breakage (Eq. 14, compressive case)
+      if awk -v step="$step" -v held="$held" '$1 == step - 1 || $1 == step + 1 {
+          d = ($2 - held) / held; if (d < 0) d = -d; if (d > 1e-9) bad = 1; n++ }
+          END { printf "     normal force on sphere 2 before and after breakage: %s\n", (bad || n != 2) ? "JUMPS" : "held"
+                exit bad || n != 2 }' "$tag.events.force"; then :; else failures=$((failures + 1)); fi
+    fi
 done
 exit $((failures > 0))
