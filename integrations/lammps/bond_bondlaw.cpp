@@ -6,6 +6,7 @@
 #include "bond_bondlaw.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -149,9 +150,11 @@ void BondBondlaw::build_laws() {
   const bondlaw::ParticleParameters<double> particle(particle_);
   const bondlaw::PostFailureParameters<double> post({.crushed_fn = crushed_fn_});
   laws_.assign(1, Law(particle));
+  post_failure_type_ = 0;
   for (std::size_t t = 1; t < coefficients_.size(); ++t) {
     const TypeCoefficients &c = coefficients_[t];
     if (c.post_failure) {
+      post_failure_type_ = int(t);  // the last one declared
       laws_.emplace_back(particle, bondlaw::BondMaterial<double>{}, bondlaw::FailureFit<double>{}, post);
       continue;
     }
@@ -241,13 +244,11 @@ double *BondBondlaw::record_of(int atom_index, int slot) {
 }
 
 // Bond n is no longer an intact bond: new_type 0 (broken) or the post-failure type.
-void BondBondlaw::switch_type(int n, int i1, int slot1, int i2, int new_type) {
+// slot2 >= 0: the partner's copy of the bond (newton_bond off, partner owned here).
+void BondBondlaw::switch_type(int n, int i1, int slot1, int i2, int slot2, int new_type) {
   neighbor->bondlist[n][2] = new_type;
   atom->bond_type[i1][slot1] = new_type;
-  if (i2 < atom->nlocal) {  // the partner's copy (newton_bond off), if this rank owns it
-    const int slot2 = slot_of(i2, atom->tag[i1]);
-    if (slot2 >= 0) atom->bond_type[i2][slot2] = new_type;
-  }
+  if (slot2 >= 0) atom->bond_type[i2][slot2] = new_type;
 }
 
 void BondBondlaw::compute(int eflag, int vflag) {
@@ -338,29 +339,26 @@ void BondBondlaw::compute(int eflag, int vflag) {
     }
     if (setup) continue;  // setup computes loads only: the history moves with the steps
 
-    // Commit the history (to the partner's copy too, when this rank owns both).
-    r.state = result.state;
-    std::memcpy(stored, &r, sizeof r);
-    const bool copy_on_partner = !newton_bond && i2 < nlocal;
-    int partner_slot = copy_on_partner ? slot_of(i2, tag[i1]) : -1;
-    if (partner_slot >= 0) std::memcpy(record_of(i2, partner_slot), &r, sizeof r);
+    // Commit the history: the state leads the record, the constants stay as
+    // they are. The partner's copy follows when this rank owns both atoms.
+    static_assert(offsetof(Record, state) == 0);
+    std::memcpy(stored, &result.state, sizeof result.state);
+    const int partner_slot = !newton_bond && i2 < nlocal ? slot_of(i2, tag[i1]) : -1;
+    if (partner_slot >= 0) std::memcpy(record_of(i2, partner_slot), stored, sizeof(Record));
 
     if (result.event.occurred()) {
       // Serial bonds with Modification 1's offset go on as post-failure
       // contacts where a post_failure type exists; everything else is off.
-      int next = 0;
-      if (result.event.type == bondlaw::BondType::serial && result.state.reference_overlap != 0.0)
-        for (std::size_t t = 1; t < coefficients_.size(); ++t)
-          if (coefficients_[t].post_failure) next = int(t);
-      switch_type(n, i1, slot, i2, next);
+      const bool offset = result.event.type == bondlaw::BondType::serial && result.state.reference_overlap != 0.0;
+      switch_type(n, i1, slot, i2, partner_slot, offset ? post_failure_type_ : 0);
       // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
       if (newton_bond || i2 < nlocal || a == i1) {
         const auto &d = result.event.diagnostics;
         pending_.push_back({double(update->ntimestep), double(tag[a]), double(tag[b]), double(result.event.mode),
                             double(result.event.type), result.event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
       }
-    } else if (post_failure && k.overlap < r.state.reference_overlap - r.gap) {
-      switch_type(n, i1, slot, i2, 0);  // the post-failure contact has opened by more than its gap: over
+    } else if (post_failure && k.overlap < result.state.reference_overlap - r.gap) {
+      switch_type(n, i1, slot, i2, partner_slot, 0);  // the post-failure contact has opened by more than its gap: over
     }
   }
   if (!setup && (update->ntimestep % flush_every_ == 0 || update->ntimestep == update->laststep)) flush_events();

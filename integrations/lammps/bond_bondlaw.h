@@ -75,7 +75,7 @@ class BondBondlaw : public Bond {
   void read_geometry();
   int slot_of(int atom, tagint partner) const;
   double *record_of(int atom, int slot);
-  void switch_type(int n, int i1, int slot1, int i2, int new_type);
+  void switch_type(int n, int i1, int slot1, int i2, int slot2, int new_type);
   void flush_events();
 
   bondlaw::ParticleParameters<double>::Values particle_{};
@@ -84,6 +84,7 @@ class BondBondlaw : public Bond {
   long flush_every_ = 1000;
   std::vector<TypeCoefficients> coefficients_;  // by bond type, 1-based
   std::vector<Law> laws_;                       // by bond type, 1-based (index 0 unused)
+  int post_failure_type_ = 0;                   // where broken serial bonds go on (Modification 1); 0: none
   std::unordered_map<std::uint64_t, std::pair<double, double>> geometry_;  // (tag, tag) -> (Db, Hb)
   std::vector<Event> pending_;                                             // events not yet written
   FILE *events_ = nullptr;                                                 // rank 0 only
