@@ -80,18 +80,13 @@ std::size_t scalar_sweep(Scene<T, F>& scene, std::vector<bondlaw::ContactLoads<T
   if constexpr (F.bonds) {
     if (!scene.bonds.empty()) {
       for (std::size_t i = 0; i < n; ++i) {
-        const auto r = scene.law.step(scene.states[i], scene.bonds[i], pool[i % pool_size]);
-        scene.states[i] = r.state;
-        loads[i] = r.loads;
-        breaks += r.event.occurred();
+        breaks += scene.law.step_in_place(scene.states[i], scene.bonds[i], pool[i % pool_size], loads[i]).occurred();
       }
       return breaks;
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const auto r = scene.law.step(scene.states[i], pool[i % pool_size]);
-    scene.states[i] = r.state;
-    loads[i] = r.loads;
+    scene.law.step_in_place(scene.states[i], pool[i % pool_size], loads[i]);
   }
   return breaks;
 }

@@ -517,3 +517,62 @@ TEST_CASE_TEMPLATE("step_bond: the bond's share of step, for hosts that supply t
     CHECK(broke);  // the path ends in breakage
   }
 }
+
+TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through breakage and after", T, float,
+                   double) {
+  using Law = bondlaw::ContactLaw<T>;
+  const Law law;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<T> u(T(-1), T(1));
+  const auto same_loads = [](const bondlaw::ContactLoads<T>& a, const bondlaw::ContactLoads<T>& b) {
+    return a.force == b.force && a.moment == b.moment && a.normal_force == b.normal_force;
+  };
+  for (const bool bond_share_only : {false, true}) {
+    for (const T Hb : {T(0), T(0.05) * Db}) {
+      CAPTURE(Hb);
+      CAPTURE(bond_share_only);
+      const auto bond = law.make_bond(R0<T>, R0<T>, Db, Hb);
+      bondlaw::ContactKinematics<T> k;
+      k.normal = {0, 0, 1};
+      k.radius1 = k.radius2 = R0<T>;
+      k.dt = T(1e-7);
+      k.overlap = Hb > 0 ? -Hb : T(1e-7);
+      typename Law::State pure = law.form_bond({}, bond, k.overlap), in_place = pure;
+      int breakages = 0, steps_after = 0;
+      for (int i = 0; i < 20000 && steps_after < 50; ++i) {
+        const T step_size = T(2e-9);
+        const Vec3<T> d{u(rng) * step_size, T(0.5) * step_size, u(rng) * step_size};
+        k.overlap += d.z * T(0.1);
+        k.contact_velocity = d * (T(1) / k.dt);
+        k.relative_angular_velocity = Vec3<T>{u(rng), T(1), u(rng)} * (step_size / Db / k.dt);
+        k.frame_rotation = Vec3<T>{u(rng), u(rng), u(rng)} * T(1e-4);
+        const bool bonded = pure.bond != BondState::none;
+        bondlaw::ContactLoads<T> loads{T(1), T(2), T(3)};  // overwritten
+        typename Law::Result r;
+        typename Law::Event e;
+        if (!bonded) {
+          r = law.step(pure, k);
+          e = law.step_in_place(in_place, k, loads);
+          ++steps_after;
+        } else if (bond_share_only) {
+          r = law.step_bond(pure, bond, k);
+          e = law.step_bond_in_place(in_place, bond, k, loads);
+        } else {
+          r = law.step(pure, bond, k);
+          e = law.step_in_place(in_place, bond, k, loads);
+        }
+        REQUIRE(r.state == in_place);
+        REQUIRE(same_loads(r.loads, loads));
+        REQUIRE(r.event.mode == e.mode);
+        REQUIRE(r.event.fn == e.fn);
+        REQUIRE(r.event.diagnostics.fs2 == e.diagnostics.fs2);
+        REQUIRE(r.event.diagnostics.shear_force == e.diagnostics.shear_force);
+        breakages += e.occurred();
+        pure = r.state;
+      }
+      CHECK(breakages == 1);
+      CHECK(steps_after == 50);
+    }
+  }
+}

@@ -1,6 +1,6 @@
 // Implementation of step_batch (included by batch.hpp). Pass 1 mirrors
 // ContactLaw::step operation by operation, with selects instead of branches,
-// so that both paths round alike.
+// so that both paths round alike (tests/test_batch.cpp holds them to a few ulps).
 #pragma once
 
 #include <algorithm>
@@ -124,9 +124,21 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
     const T un = k_overlap[i];
     const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
     const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
-    const Vec3<T> half_rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i) * T(0.5);
-    const T gain = detail::frame_gain(half_rotation);
-    const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, nrm); };
+    // The scalar step's frame rotation: the matrix with bonds, vector by
+    // vector without; the matrix unpacked into locals (the vectorizer refuses
+    // it as a struct).
+    const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
+    const auto turn = [&](const Vec3<T>& v) {
+      if constexpr (F.bonds) {
+        const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
+        const Vec3<T> row_x = frame.row_x, row_y = frame.row_y, row_z = frame.row_z;
+        const Vec3<T> t{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
+        return t - nrm * dot(t, nrm);
+      } else {
+        const Vec3<T> half_rotation = rotation * T(0.5);
+        return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm);
+      }
+    };
 
     const Vec3<T> Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
     const Vec3<T> Fs_turned = turn(Fs_old);

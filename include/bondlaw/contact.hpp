@@ -46,6 +46,8 @@ struct ContactState {
   [[no_unique_address]] Maybe<F.modification2, T, 7> slip{};                 // S since breakage [m]
   [[no_unique_address]] Maybe<F.modification2, T, 8> initial_contact_radius{};  // Rb at breakage, 0: none [m]
   [[no_unique_address]] Maybe<F.bonds, BondState, 9> bond{};
+
+  friend constexpr bool operator==(const ContactState&, const ContactState&) = default;  // field by field
 };
 
 // The constants of one bond, built once by ContactLaw::make_bond.
@@ -96,11 +98,38 @@ struct ContactStiffness {
 
 namespace detail {
 
-// Rotates stored tangent-plane vectors with the contact frame: a Cayley
-// rotation by the frame's rotation vector (exactly length-preserving, angle
+// Rotates stored tangent-plane vectors with the contact frame: the Cayley
+// rotation by the frame's rotation vector theta (exactly orthogonal, angle
 // within |theta|^3/12 of |theta|), then the projection onto the new tangent
-// plane. A vector lying along the new normal is projected to ~0: no NaN.
-// gain = 2 / (1 + |h|^2) with h = rotation / 2, shared by all vectors.
+// plane. The matrix R = I + g (H + H^2), H = [h]x, h = theta/2,
+// g = 2 / (1 + |h|^2), is built once per step and shared by all stored
+// vectors. A vector lying along the new normal is projected to ~0: no NaN.
+template <class T>
+struct FrameTurn {
+  Vec3<T> row_x, row_y, row_z;  // R by rows
+  Vec3<T> normal;               // the new normal
+
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> operator()(const Vec3<T>& v) const noexcept {
+    const Vec3<T> w{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
+    return w - normal * dot(w, normal);
+  }
+};
+
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE FrameTurn<T> frame_turn(const Vec3<T>& frame_rotation, const Vec3<T>& normal) noexcept {
+  const Vec3<T> h = frame_rotation * T(0.5);
+  const T g = T(2) / (T(1) + squared_norm(h));
+  const Vec3<T> gh = h * g;
+  const T gxy = gh.x * h.y, gxz = gh.x * h.z, gyz = gh.y * h.z;
+  const T gxx = gh.x * h.x, gyy = gh.y * h.y, gzz = gh.z * h.z;
+  return {{T(1) - (gyy + gzz), gxy - gh.z, gxz + gh.y},
+          {gxy + gh.z, T(1) - (gxx + gzz), gyz - gh.x},
+          {gxz - gh.y, gyz + gh.x, T(1) - (gxx + gyy)},
+          normal};
+}
+
+// The same rotation vector by vector, without the matrix: cheaper where
+// only the two unbonded vectors turn (no bonds in the feature set).
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE T frame_gain(const Vec3<T>& half_rotation) noexcept {
   return T(2) / (T(1) + squared_norm(half_rotation));
@@ -113,8 +142,6 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> turn_with_frame(Vec3<T> v, const Vec3
   v += (hv + cross(half_rotation, hv)) * gain;
   return v - normal * dot(v, normal);
 }
-
-// All four stored vectors share the frame's rotation.
 
 // Scales v back onto |v| <= limit (limit >= 0): the slider and the roller.
 template <class T>
@@ -210,7 +237,9 @@ class ContactLaw {
                                                 const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
-    return step_impl<true, true>(state, &bond, k);
+    Result r;
+    r.event = step_impl<true, true>(state, r.state, &bond, k, r.loads);
+    return r;
   }
 
   // The bond's share only, for a host whose own contact model supplies the
@@ -224,13 +253,39 @@ class ContactLaw {
                                                      const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
-    return step_impl<true, false>(state, &bond, k);
+    Result r;
+    r.event = step_impl<true, false>(state, r.state, &bond, k, r.loads);
+    return r;
   }
 
   // One step of a contact that has no bond constants (never bonded, or its
   // bond is gone). A state still marked bonded is stepped as unbonded.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
-    return step_impl<false, true>(state, nullptr, k);
+    Result r;
+    r.event = step_impl<false, true>(state, r.state, nullptr, k, r.loads);
+    return r;
+  }
+
+  // The same three steps in place, for hosts that keep the state in their own
+  // arrays: `state` is updated where it lies, `loads` overwritten, the event
+  // returned. Same numbers as step() and step_bond(), bit for bit, without the
+  // copies of the state in and out of a Result.
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_in_place(State& state, const Bond& bond, const ContactKinematics<T>& k,
+                                                        ContactLoads<T>& loads) const noexcept
+    requires(F.bonds)
+  {
+    return step_impl<true, true>(state, state, &bond, k, loads);
+  }
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_bond_in_place(State& state, const Bond& bond,
+                                                             const ContactKinematics<T>& k,
+                                                             ContactLoads<T>& loads) const noexcept
+    requires(F.bonds)
+  {
+    return step_impl<true, false>(state, state, &bond, k, loads);
+  }
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_in_place(State& state, const ContactKinematics<T>& k,
+                                                        ContactLoads<T>& loads) const noexcept {
+    return step_impl<false, true>(state, state, nullptr, k, loads);
   }
 
   // Table 1 stiffnesses of the unbonded contact at harmonic radius R; Rc from
@@ -270,61 +325,73 @@ class ContactLaw {
     return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
   }
 
+  // The step itself. `before` and `after` may be the same object. The state
+  // and kinematics are worked on as local copies and the cold paths take and
+  // return values, so that nothing of the hot path's locals escapes to memory.
   template <bool WithBond, bool WithUnbonded>
-  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_impl(const State& before, const Bond* bond, const ContactKinematics<T>& k) const noexcept;
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_impl(const State& before, State& after, const Bond* bond,
+                                                     const ContactKinematics<T>& kinematics,
+                                                     ContactLoads<T>& loads_out) const noexcept;
 
   // The loads of the bond springs (Table 2, or the series springs) after this step's increments.
   struct BondLoads {
-    T normal_force;  // Fn,b, compression positive
-    Vec3<T> moment;  // Mr,b + Mt,b n
-    T Mr2, Mt2;      // |Mr,b|^2, Mt,b^2 for Eq. 13
+    T normal_force;          // Fn,b, compression positive
+    Vec3<T> moment;          // Mr,b + Mt,b n
+    Vec3<T> rolling_moment;  // Mr,b
+    T twisting_moment;       // Mt,b
+    T Mr2, Mt2;              // |Mr,b|^2, Mt,b^2 for Eq. 13
   };
 
   BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads advance_bond_springs(State& s, const Bond& bond, T overlap,
                                                                     const Vec3<T>& n, const Vec3<T>& shear_increment,
                                                                     [[maybe_unused]] const Vec3<T>& roll_increment,
                                                                     [[maybe_unused]] T twist_increment) const noexcept {
-    BondLoads b{bond.normal_stiffness * (overlap - s.reference_overlap), {}, T(0), T(0)};
+    BondLoads b{bond.normal_stiffness * (overlap - s.reference_overlap), {}, {}, T(0), T(0), T(0)};
     s.bond_shear_force += shear_increment * bond.shear_stiffness;
     if constexpr (F.rolling) {
       s.bond_rolling_moment += roll_increment * bond.rolling_stiffness;
       b.moment = s.bond_rolling_moment;
+      b.rolling_moment = s.bond_rolling_moment;
       b.Mr2 = squared_norm(s.bond_rolling_moment);
     }
     if constexpr (F.twisting) {
       s.bond_twisting_moment += twist_increment * bond.twisting_stiffness;
       b.moment += n * s.bond_twisting_moment;
+      b.twisting_moment = s.bond_twisting_moment;
       b.Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
     }
     return b;
   }
 
-  // Fills the breakage event (with the exact Eq. 13 terms when diagnostics are on).
-  BONDLAW_HOST_DEVICE BONDLAW_COLD void record_breakage(Result& r, [[maybe_unused]] const Bond& bond, BondType type,
-                                                        const FailureDiagnostics<T>& f,
-                                                        const BondLoads& b) const noexcept {
-    r.event.mode = f.mode;
-    r.event.type = type;
-    r.event.fn = f.fn;
+  // The breakage event (with the exact Eq. 13 terms when diagnostics are on).
+  BONDLAW_HOST_DEVICE BONDLAW_COLD Event breakage_event([[maybe_unused]] const Bond& bond, BondType type,
+                                                      const FailureDiagnostics<T>& f,
+                                                      [[maybe_unused]] const BondLoads& b,
+                                                      [[maybe_unused]] Vec3<T> bond_shear_force) const noexcept {
+    Event e;
+    e.mode = f.mode;
+    e.type = type;
+    e.fn = f.fn;
     if constexpr (F.diagnostics) {
-      const State& s = r.state;
       const FailureDiagnostics<T> d =
-          evaluate_failure(fit_, bond.strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
-      auto& out = r.event.diagnostics;
+          evaluate_failure(fit_, bond.strength, b.normal_force, squared_norm(bond_shear_force), b.Mr2, b.Mt2);
+      auto& out = e.diagnostics;
       out.fs2 = d.fs2;
       out.fr2 = d.fr2;
       out.ft2 = d.ft2;
       out.normal_force = b.normal_force;
-      out.shear_force = s.bond_shear_force;
-      if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
-      if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
+      out.shear_force = bond_shear_force;
+      if constexpr (F.rolling) out.rolling_moment = b.rolling_moment;
+      if constexpr (F.twisting) out.twisting_moment = b.twisting_moment;
     }
+    return e;
   }
 
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
   // loads to the unbonded contact (then limited by its peaks).
-  BONDLAW_HOST_DEVICE BONDLAW_COLD void break_serial(Result& r, const Bond& bond, T fn, T Fn, const ContactKinematics<T>& k,
-                                        T Kn_p) const noexcept;
+  // Returns the post-failure state (in r.state) and loads; r.event is left as it is.
+  BONDLAW_HOST_DEVICE BONDLAW_COLD Result break_serial(State s, const Bond& bond, T fn, T Fn,
+                                                      ContactKinematics<T> k, T Kn_p) const noexcept;
 
   ParticleParameters<T> particle_;
   BondMaterial<T> material_;
@@ -335,12 +402,14 @@ class ContactLaw {
 
 template <class T, Features F, class ContactShrink>
 template <bool WithBond, bool WithUnbonded>
-BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_impl(const State& before, const Bond* bond,
-                                                                     const ContactKinematics<T>& k) const noexcept
-    -> Result {
+BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_impl(
+    const State& before, State& after, const Bond* bond, const ContactKinematics<T>& kinematics,
+    ContactLoads<T>& loads_out) const noexcept -> Event {
   const auto& p = particle_.values();
-  Result r{before, {}, {}};  // built in place: no zeroing of the state first
-  State& s = r.state;
+  const ContactKinematics<T> k = kinematics;  // locals: stores to the state cannot alias them
+  State s = before;
+  ContactLoads<T> loads{};
+  Event event{};
   const Vec3<T> n = k.normal;
 
   [[maybe_unused]] BondState bond_state = BondState::none;
@@ -348,19 +417,25 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
 
   // Objectivity: stored vectors turn with the contact frame. Only those in
   // use: the bond's are zero without a bond, the unbonded ones zero while a
-  // serial bond holds (turning a zero vector gives exactly zero).
-  const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
-  const T gain = detail::frame_gain(half_rotation);
-  const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
-  if (WithUnbonded && bond_state != BondState::serial) {
-    s.shear_force = turn(s.shear_force);
-    if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
-  }
-  if constexpr (F.bonds && WithBond) {
-    if (bond_state != BondState::none) {
+  // serial bond holds (turning a zero vector gives exactly zero). With bonds
+  // up to four vectors turn, by one matrix; without, the two unbonded ones
+  // are cheaper turned one by one.
+  if constexpr (F.bonds) {
+    const detail::FrameTurn<T> turn = detail::frame_turn(k.frame_rotation, n);
+    if (WithUnbonded && bond_state != BondState::serial) {
+      s.shear_force = turn(s.shear_force);
+      if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
+    }
+    if (WithBond && bond_state != BondState::none) {
       s.bond_shear_force = turn(s.bond_shear_force);
       if constexpr (F.rolling) s.bond_rolling_moment = turn(s.bond_rolling_moment);
     }
+  } else {
+    const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
+    const T gain = detail::frame_gain(half_rotation);
+    const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
+    s.shear_force = turn(s.shear_force);
+    if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
   }
 
   // Increments of this step (Tables 1 and 2: u_s dt, w_r dt, w_t dt).
@@ -379,16 +454,20 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       const BondLoads b = advance_bond_springs(s, *bond, k.overlap, n, shear_increment, roll_increment,
                                                twist_increment);
       const T Fn = b.normal_force;
-      r.loads = {n * Fn + s.bond_shear_force, b.moment, Fn};
+      loads = {n * Fn + s.bond_shear_force, b.moment, Fn};
       if (bond->breakable) {
         const FailureDiagnostics<T> f =
             check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
         if (!f.intact()) {
-          record_breakage(r, *bond, BondType::serial, f, b);
-          break_serial(r, *bond, f.fn, Fn, k, Kn_p);
+          event = breakage_event(*bond, BondType::serial, f, b, s.bond_shear_force);
+          const Result broken = break_serial(s, *bond, f.fn, Fn, k, Kn_p);
+          s = broken.state;
+          loads = broken.loads;
         }
       }
-      return r;
+      after = s;
+      loads_out = loads;
+      return event;
     }
   }
 
@@ -399,8 +478,8 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
     s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-    r.loads.force = n * Fn_p + s.shear_force;
-    r.loads.normal_force = Fn_p;
+    loads.force = n * Fn_p + s.shear_force;
+    loads.normal_force = Fn_p;
     if constexpr (F.rolling || F.twisting) {
       T Rc = contact_radius(p.contact_size_factor, R);
       if constexpr (F.modification2) {
@@ -412,12 +491,12 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       if constexpr (F.rolling) {
         s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
                                                    rolling_limit(p.crushing_factor, Fn_p, Rc));
-        r.loads.moment = s.rolling_moment;
+        loads.moment = s.rolling_moment;
       }
       if constexpr (F.twisting) {
         s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
                                                 twisting_limit(p.friction, Fn_p, Rc));
-        r.loads.moment += n * s.twisting_moment;
+        loads.moment += n * s.twisting_moment;
       }
     }
   }
@@ -431,11 +510,11 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       if (bond->breakable)
         f = check_failure(fit_, bond->strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
       if (f.intact()) {
-        r.loads.force += n * b.normal_force + s.bond_shear_force;
-        r.loads.moment += b.moment;
-        r.loads.normal_force += b.normal_force;
+        loads.force += n * b.normal_force + s.bond_shear_force;
+        loads.moment += b.moment;
+        loads.normal_force += b.normal_force;
       } else {  // breakage removes the bond loads at once; the physical contact goes on
-        record_breakage(r, *bond, BondType::parallel, f, b);
+        event = breakage_event(*bond, BondType::parallel, f, b, s.bond_shear_force);
         s.bond = BondState::none;
         s.reference_overlap = T(0);  // a parallel bond uses no Modification 1
         s.bond_shear_force = {};
@@ -448,16 +527,17 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       }
     }
   }
-  return r;
+  after = s;
+  loads_out = loads;
+  return event;
 }
 
 template <class T, Features F, class ContactShrink>
-BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_serial(Result& r,
-                                                                       [[maybe_unused]] const Bond& bond, T fn, T Fn,
-                                                                       const ContactKinematics<T>& k,
-                                                                       T Kn_p) const noexcept {
+BONDLAW_HOST_DEVICE BONDLAW_COLD auto ContactLaw<T, F, ContactShrink>::break_serial(
+    State s, [[maybe_unused]] const Bond& bond, [[maybe_unused]] T fn, [[maybe_unused]] T Fn,
+    ContactKinematics<T> k, [[maybe_unused]] T Kn_p) const noexcept -> Result {
+  Result r{};
   if constexpr (F.serial) {
-    State& s = r.state;
     const auto& p = particle_.values();
     const Vec3<T> n = k.normal;
     T un0 = T(0);
@@ -488,6 +568,8 @@ BONDLAW_HOST_DEVICE BONDLAW_COLD void ContactLaw<T, F, ContactShrink>::break_ser
       r.loads.moment += n * s.twisting_moment;
     }
   }
+  r.state = s;
+  return r;
 }
 
 }  // namespace bondlaw

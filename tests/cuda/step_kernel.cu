@@ -1,5 +1,5 @@
 // Device compilation of the per-step code: a kernel steps an array of
-// contacts with ContactLaw::step. Built by nvcc when CUDA is found; where a
+// contacts with ContactLaw::step_in_place. Built by nvcc when CUDA is found; where a
 // GPU is present the test also runs the kernel and compares it with the CPU
 // path, otherwise it reports that it only compiled.
 #include <bondlaw/contact.hpp>
@@ -20,9 +20,7 @@ __global__ void step_contacts(Law law, State* states, const Bond* bonds,
                               int count) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= count) return;
-  const auto r = law.step(states[i], bonds[i], kinematics[i]);
-  states[i] = r.state;
-  loads[i] = r.loads;
+  law.step_in_place(states[i], bonds[i], kinematics[i], loads[i]);  // the CPU reference below uses step()
 }
 
 int main() {
