@@ -470,29 +470,50 @@ TEST_CASE_TEMPLATE("sphere_loads: force balance and torques about each centre", 
   CHECK(s.torque2.z == doctest::Approx(0.25));
 }
 
-TEST_CASE_TEMPLATE("step_bond: the bond's share of step, for hosts that supply the unbonded contact", T, float, double) {
-  using Law = bondlaw::ContactLaw<T>;
-  const Law law;
-  const T Db = T(0.29) * T(2) * R0<T>;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<T> u(T(-1), T(1));
-  for (const T Hb : {T(0), T(0.05) * Db}) {
-    CAPTURE(Hb);
-    const auto bond = law.make_bond(R0<T>, R0<T>, Db, Hb);
-    bondlaw::ContactKinematics<T> k;
+namespace {
+
+// A random path of a bonded pair to breakage, for the step_bond and
+// step_in_place tests: normal +z, shear and rolling with a steady drift
+// along y, the overlap wandering, the frame turning a little every step.
+template <class T>
+struct RandomBondPath {
+  std::mt19937 rng;
+  std::uniform_real_distribution<T> u{T(-1), T(1)};
+  T Db;
+  bondlaw::ContactKinematics<T> k{};
+
+  RandomBondPath(unsigned seed, T bond_diameter, T Hb) : rng(seed), Db(bond_diameter) {
     k.normal = {0, 0, 1};
     k.radius1 = k.radius2 = R0<T>;
     k.dt = T(1e-7);
     k.overlap = Hb > 0 ? -Hb : T(1e-7);  // a parallel bond forms on a loaded contact
-    typename Law::State whole = law.form_bond({}, bond, k.overlap), share = whole, contact{};
+  }
+
+  const bondlaw::ContactKinematics<T>& next() {
     const T step_size = T(2e-9);
+    const Vec3<T> d{u(rng) * step_size, T(0.5) * step_size, u(rng) * step_size};
+    k.overlap += d.z * T(0.1);
+    k.contact_velocity = d * (T(1) / k.dt);
+    k.relative_angular_velocity = Vec3<T>{u(rng), T(1), u(rng)} * (step_size / Db / k.dt);
+    k.frame_rotation = Vec3<T>{u(rng), u(rng), u(rng)} * T(1e-4);
+    return k;
+  }
+};
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("step_bond: the bond's share of step, for hosts that supply the unbonded contact", T, float, double) {
+  using Law = bondlaw::ContactLaw<T>;
+  const Law law;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  for (const T Hb : {T(0), T(0.05) * Db}) {
+    CAPTURE(Hb);
+    const auto bond = law.make_bond(R0<T>, R0<T>, Db, Hb);
+    RandomBondPath<T> path(7, Db, Hb);
+    typename Law::State whole = law.form_bond({}, bond, path.k.overlap), share = whole, contact{};
     bool broke = false;
     for (int i = 0; i < 20000 && !broke; ++i) {
-      const Vec3<T> d{u(rng) * step_size, T(0.5) * step_size, u(rng) * step_size};
-      k.overlap += d.z * T(0.1);
-      k.contact_velocity = d * (T(1) / k.dt);
-      k.relative_angular_velocity = Vec3<T>{u(rng), T(1), u(rng)} * (step_size / Db / k.dt);
-      k.frame_rotation = Vec3<T>{u(rng), u(rng), u(rng)} * T(1e-4);
+      const auto& k = path.next();
       const auto full = law.step(whole, bond, k);
       const auto part = law.step_bond(share, bond, k);
       auto expected = part.loads;
@@ -523,8 +544,6 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
   using Law = bondlaw::ContactLaw<T>;
   const Law law;
   const T Db = T(0.29) * T(2) * R0<T>;
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<T> u(T(-1), T(1));
   const auto same_loads = [](const bondlaw::ContactLoads<T>& a, const bondlaw::ContactLoads<T>& b) {
     return a.force == b.force && a.moment == b.moment && a.normal_force == b.normal_force;
   };
@@ -533,20 +552,11 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
       CAPTURE(Hb);
       CAPTURE(bond_share_only);
       const auto bond = law.make_bond(R0<T>, R0<T>, Db, Hb);
-      bondlaw::ContactKinematics<T> k;
-      k.normal = {0, 0, 1};
-      k.radius1 = k.radius2 = R0<T>;
-      k.dt = T(1e-7);
-      k.overlap = Hb > 0 ? -Hb : T(1e-7);
-      typename Law::State pure = law.form_bond({}, bond, k.overlap), in_place = pure;
+      RandomBondPath<T> path(9, Db, Hb);
+      typename Law::State pure = law.form_bond({}, bond, path.k.overlap), in_place = pure;
       int breakages = 0, steps_after = 0;
       for (int i = 0; i < 20000 && steps_after < 50; ++i) {
-        const T step_size = T(2e-9);
-        const Vec3<T> d{u(rng) * step_size, T(0.5) * step_size, u(rng) * step_size};
-        k.overlap += d.z * T(0.1);
-        k.contact_velocity = d * (T(1) / k.dt);
-        k.relative_angular_velocity = Vec3<T>{u(rng), T(1), u(rng)} * (step_size / Db / k.dt);
-        k.frame_rotation = Vec3<T>{u(rng), u(rng), u(rng)} * T(1e-4);
+        const auto& k = path.next();
         const bool bonded = pure.bond != BondState::none;
         bondlaw::ContactLoads<T> loads{T(1), T(2), T(3)};  // overwritten
         typename Law::Result r;

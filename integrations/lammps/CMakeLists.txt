@@ -13,6 +13,12 @@ add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
+# The bond style's own code generation (LAMMPS itself is Debian's baseline
+# build): x86-64-v3 gives it FMA and three-operand AVX. Empty: the compiler's default.
+set(BONDLAW_LAMMPS_ARCH "" CACHE STRING "-march for bond_style bondlaw (empty: compiler default)")
+if(BONDLAW_LAMMPS_ARCH)
+  target_compile_options(lmp_bondlaw PRIVATE -march=${BONDLAW_LAMMPS_ARCH})
+endif()
 
 # The sample generator uses only the library and the reference integrator.
 find_package(OpenMP COMPONENTS CXX)

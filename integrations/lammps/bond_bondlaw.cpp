@@ -307,8 +307,11 @@ void BondBondlaw::compute(int eflag, int vflag) {
       std::memcpy(stored, &r, sizeof r);
     }
 
-    const Law::Result result = post_failure ? law.step(r.state, k) : law.step_bond(r.state, r.bond, k);
-    const bondlaw::SphereLoads<double> loads = bondlaw::sphere_loads(result.loads, k);
+    // In place on the local copy of the record: no Result to copy in and out.
+    bondlaw::ContactLoads<double> contact_loads;
+    const Law::Event event = post_failure ? law.step_in_place(r.state, k, contact_loads)
+                                          : law.step_bond_in_place(r.state, r.bond, k, contact_loads);
+    const bondlaw::SphereLoads<double> loads = bondlaw::sphere_loads(contact_loads, k);
     if (newton_bond || a < nlocal) {
       add(f[a], loads.force1);
       add(torque[a], loads.torque1);
@@ -319,12 +322,12 @@ void BondBondlaw::compute(int eflag, int vflag) {
     }
     if (evflag) {
       const double share = newton_bond ? 1.0 : 0.5 * ((a < nlocal) + (b < nlocal));
-      if (eflag_global && result.state.bond != bondlaw::BondState::none) {  // elastic energy of the bond springs
-        const double Fn = r.bond.normal_stiffness * (k.overlap - result.state.reference_overlap);
+      if (eflag_global && r.state.bond != bondlaw::BondState::none) {  // elastic energy of the bond springs
+        const double Fn = r.bond.normal_stiffness * (k.overlap - r.state.reference_overlap);
         double e = Fn * Fn / r.bond.normal_stiffness +
-                   bondlaw::squared_norm(result.state.bond_shear_force) / r.bond.shear_stiffness;
-        e += bondlaw::squared_norm(result.state.bond_rolling_moment) / r.bond.rolling_stiffness;
-        e += result.state.bond_twisting_moment * result.state.bond_twisting_moment / r.bond.twisting_stiffness;
+                   bondlaw::squared_norm(r.state.bond_shear_force) / r.bond.shear_stiffness;
+        e += bondlaw::squared_norm(r.state.bond_rolling_moment) / r.bond.rolling_stiffness;
+        e += r.state.bond_twisting_moment * r.state.bond_twisting_moment / r.bond.twisting_stiffness;
         energy += 0.5 * e * share;
       }
       if (vflag_global) {  // (x_a - x_b) (x) force on a, as ev_tally does for a central bond
@@ -342,22 +345,22 @@ void BondBondlaw::compute(int eflag, int vflag) {
     // Commit the history: the state leads the record, the constants stay as
     // they are. The partner's copy follows when this rank owns both atoms.
     static_assert(offsetof(Record, state) == 0);
-    std::memcpy(stored, &result.state, sizeof result.state);
+    std::memcpy(stored, &r.state, sizeof r.state);
     const int partner_slot = !newton_bond && i2 < nlocal ? slot_of(i2, tag[i1]) : -1;
     if (partner_slot >= 0) std::memcpy(record_of(i2, partner_slot), stored, sizeof(Record));
 
-    if (result.event.occurred()) {
+    if (event.occurred()) {
       // Serial bonds with Modification 1's offset go on as post-failure
       // contacts where a post_failure type exists; everything else is off.
-      const bool offset = result.event.type == bondlaw::BondType::serial && result.state.reference_overlap != 0.0;
+      const bool offset = event.type == bondlaw::BondType::serial && r.state.reference_overlap != 0.0;
       switch_type(n, i1, slot, i2, partner_slot, offset ? post_failure_type_ : 0);
       // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
       if (newton_bond || i2 < nlocal || a == i1) {
-        const auto &d = result.event.diagnostics;
-        pending_.push_back({double(update->ntimestep), double(tag[a]), double(tag[b]), double(result.event.mode),
-                            double(result.event.type), result.event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
+        const auto &d = event.diagnostics;
+        pending_.push_back({double(update->ntimestep), double(tag[a]), double(tag[b]), double(event.mode),
+                            double(event.type), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
       }
-    } else if (post_failure && k.overlap < result.state.reference_overlap - r.gap) {
+    } else if (post_failure && k.overlap < r.state.reference_overlap - r.gap) {
       switch_type(n, i1, slot, i2, partner_slot, 0);  // the post-failure contact has opened by more than its gap: over
     }
   }
