@@ -343,13 +343,14 @@ class ContactLaw {
   };
 
   BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads advance_bond_springs(State& s, const Bond& bond, T overlap,
+                                                                    const detail::FrameTurn<T>& turn,
                                                                     const Vec3<T>& n, const Vec3<T>& shear_increment,
                                                                     [[maybe_unused]] const Vec3<T>& roll_increment,
                                                                     [[maybe_unused]] T twist_increment) const noexcept {
     BondLoads b{bond.normal_stiffness * (overlap - s.reference_overlap), {}, {}, T(0), T(0), T(0)};
-    s.bond_shear_force += shear_increment * bond.shear_stiffness;
+    s.bond_shear_force = turn(s.bond_shear_force) + shear_increment * bond.shear_stiffness;
     if constexpr (F.rolling) {
-      s.bond_rolling_moment += roll_increment * bond.rolling_stiffness;
+      s.bond_rolling_moment = turn(s.bond_rolling_moment) + roll_increment * bond.rolling_stiffness;
       b.moment = s.bond_rolling_moment;
       b.rolling_moment = s.bond_rolling_moment;
       b.Mr2 = squared_norm(s.bond_rolling_moment);
@@ -365,8 +366,7 @@ class ContactLaw {
 
   // The breakage event (with the exact Eq. 13 terms when diagnostics are on).
   BONDLAW_HOST_DEVICE BONDLAW_COLD Event breakage_event([[maybe_unused]] const Bond& bond, BondType type,
-                                                      const FailureDiagnostics<T>& f,
-                                                      [[maybe_unused]] const BondLoads& b,
+                                                      FailureDiagnostics<T> f, [[maybe_unused]] BondLoads b,
                                                       [[maybe_unused]] Vec3<T> bond_shear_force) const noexcept {
     Event e;
     e.mode = f.mode;
@@ -389,9 +389,20 @@ class ContactLaw {
 
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
   // loads to the unbonded contact (then limited by its peaks).
-  // Returns the post-failure state (in r.state) and loads; r.event is left as it is.
-  BONDLAW_HOST_DEVICE BONDLAW_COLD Result break_serial(State s, const Bond& bond, T fn, T Fn,
-                                                      ContactKinematics<T> k, T Kn_p) const noexcept;
+  // The serial bond's history at breakage, what Modification 1 and the
+  // hand-over need (passed by value: the hot path's state stays in registers).
+  struct SerialBondHistory {
+    T reference_overlap;     // overlap at formation
+    Vec3<T> shear_force;     // Fs,b
+    Vec3<T> rolling_moment;  // Mr,b (zero without rolling)
+    T twisting_moment;       // Mt,b (zero without twisting)
+  };
+
+  // The post-failure contact of a broken serial bond: its state (in r.state)
+  // and loads; r.event is left empty. The unbonded history of an intact
+  // serial bond is zero (locked), so the new state follows from the bond's.
+  BONDLAW_HOST_DEVICE BONDLAW_COLD Result break_serial(SerialBondHistory h, const Bond& bond, T fn, T Fn,
+                                                      Vec3<T> n, T overlap, T R1, T R2, T Kn_p) const noexcept;
 
   ParticleParameters<T> particle_;
   BondMaterial<T> material_;
@@ -418,24 +429,18 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // Objectivity: stored vectors turn with the contact frame. Only those in
   // use: the bond's are zero without a bond, the unbonded ones zero while a
   // serial bond holds (turning a zero vector gives exactly zero). With bonds
-  // up to four vectors turn, by one matrix; without, the two unbonded ones
-  // are cheaper turned one by one.
+  // up to four vectors turn, by one matrix, each just before it is used
+  // (fewer values live at once); without, the two unbonded ones are cheaper
+  // turned one by one.
+  [[maybe_unused]] detail::FrameTurn<T> turn{};
   if constexpr (F.bonds) {
-    const detail::FrameTurn<T> turn = detail::frame_turn(k.frame_rotation, n);
-    if (WithUnbonded && bond_state != BondState::serial) {
-      s.shear_force = turn(s.shear_force);
-      if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
-    }
-    if (WithBond && bond_state != BondState::none) {
-      s.bond_shear_force = turn(s.bond_shear_force);
-      if constexpr (F.rolling) s.bond_rolling_moment = turn(s.bond_rolling_moment);
-    }
+    turn = detail::frame_turn(k.frame_rotation, n);
   } else {
     const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
     const T gain = detail::frame_gain(half_rotation);
-    const auto turn = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
-    s.shear_force = turn(s.shear_force);
-    if constexpr (F.rolling) s.rolling_moment = turn(s.rolling_moment);
+    const auto turn_vector = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
+    s.shear_force = turn_vector(s.shear_force);
+    if constexpr (F.rolling) s.rolling_moment = turn_vector(s.rolling_moment);
   }
 
   // Increments of this step (Tables 1 and 2: u_s dt, w_r dt, w_t dt).
@@ -451,7 +456,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // roller or twister), tension transmitted.
   if constexpr (F.serial && WithBond) {
     if (bond_state == BondState::serial) {
-      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, n, shear_increment, roll_increment,
+      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, turn, n, shear_increment, roll_increment,
                                                twist_increment);
       const T Fn = b.normal_force;
       loads = {n * Fn + s.bond_shear_force, b.moment, Fn};
@@ -460,7 +465,10 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
             check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
         if (!f.intact()) {
           event = breakage_event(*bond, BondType::serial, f, b, s.bond_shear_force);
-          const Result broken = break_serial(s, *bond, f.fn, Fn, k, Kn_p);
+          SerialBondHistory history{s.reference_overlap, s.bond_shear_force, {}, T(0)};
+          if constexpr (F.rolling) history.rolling_moment = s.bond_rolling_moment;
+          if constexpr (F.twisting) history.twisting_moment = s.bond_twisting_moment;
+          const Result broken = break_serial(history, *bond, f.fn, Fn, n, k.overlap, k.radius1, k.radius2, Kn_p);
           s = broken.state;
           loads = broken.loads;
         }
@@ -477,6 +485,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
+    if constexpr (F.bonds) s.shear_force = turn(s.shear_force);
     s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
     loads.force = n * Fn_p + s.shear_force;
     loads.normal_force = Fn_p;
@@ -489,6 +498,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
         }
       }
       if constexpr (F.rolling) {
+        if constexpr (F.bonds) s.rolling_moment = turn(s.rolling_moment);
         s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
                                                    rolling_limit(p.crushing_factor, Fn_p, Rc));
         loads.moment = s.rolling_moment;
@@ -504,7 +514,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // Parallel bond, intact: Table 2 springs beside the unbonded contact.
   if constexpr (F.bonds && WithBond) {
     if (bond_state == BondState::parallel) {
-      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, n, shear_increment, roll_increment,
+      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, turn, n, shear_increment, roll_increment,
                                                twist_increment);
       FailureDiagnostics<T> f;
       if (bond->breakable)
@@ -534,41 +544,37 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
 
 template <class T, Features F, class ContactShrink>
 BONDLAW_HOST_DEVICE BONDLAW_COLD auto ContactLaw<T, F, ContactShrink>::break_serial(
-    State s, [[maybe_unused]] const Bond& bond, [[maybe_unused]] T fn, [[maybe_unused]] T Fn,
-    ContactKinematics<T> k, [[maybe_unused]] T Kn_p) const noexcept -> Result {
+    [[maybe_unused]] SerialBondHistory h, [[maybe_unused]] const Bond& bond, [[maybe_unused]] T fn,
+    [[maybe_unused]] T Fn, [[maybe_unused]] Vec3<T> n, [[maybe_unused]] T overlap, [[maybe_unused]] T R1,
+    [[maybe_unused]] T R2, [[maybe_unused]] T Kn_p) const noexcept -> Result {
   Result r{};
   if constexpr (F.serial) {
+    State& s = r.state;  // zero: bond springs and unbonded history alike
     const auto& p = particle_.values();
-    const Vec3<T> n = k.normal;
     T un0 = T(0);
     if constexpr (F.modification1)
-      un0 = reference_overlap_after_breakage(fn, Fn, k.overlap, T(s.reference_overlap), Kn_p,
-                                             post_failure_->crushed_fn);
+      un0 = reference_overlap_after_breakage(fn, Fn, overlap, h.reference_overlap, Kn_p, post_failure_->crushed_fn);
     s.reference_overlap = un0;
     s.bond = BondState::none;
-    const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
-    [[maybe_unused]] T Rc = unbonded_radius(k.radius1, k.radius2);
+    const T Fn_p = std::max(T(0), Kn_p * (overlap - un0));
+    [[maybe_unused]] T Rc = unbonded_radius(R1, R2);
     if constexpr (F.modification2) {
       s.slip = T(0);
       s.initial_contact_radius = bond.radius > Rc ? bond.radius : T(0);
       Rc = std::max(Rc, T(s.initial_contact_radius));
     }
     // The bond's tangential loads pass to the unbonded contact, limited by its peaks.
-    s.shear_force = detail::limit_magnitude(s.bond_shear_force, sliding_limit(p.friction, Fn_p));
-    s.bond_shear_force = {};
+    s.shear_force = detail::limit_magnitude(h.shear_force, sliding_limit(p.friction, Fn_p));
     r.loads = {n * Fn_p + s.shear_force, Vec3<T>{}, Fn_p};
     if constexpr (F.rolling) {
-      s.rolling_moment = detail::limit_magnitude(s.bond_rolling_moment, rolling_limit(p.crushing_factor, Fn_p, Rc));
-      s.bond_rolling_moment = {};
+      s.rolling_moment = detail::limit_magnitude(h.rolling_moment, rolling_limit(p.crushing_factor, Fn_p, Rc));
       r.loads.moment = s.rolling_moment;
     }
     if constexpr (F.twisting) {
-      s.twisting_moment = detail::limit_value(s.bond_twisting_moment, twisting_limit(p.friction, Fn_p, Rc));
-      s.bond_twisting_moment = T(0);
+      s.twisting_moment = detail::limit_value(h.twisting_moment, twisting_limit(p.friction, Fn_p, Rc));
       r.loads.moment += n * s.twisting_moment;
     }
   }
-  r.state = s;
   return r;
 }
 
