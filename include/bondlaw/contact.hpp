@@ -325,11 +325,12 @@ class ContactLaw {
     return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
   }
 
-  // The step itself. `before` and `after` may be the same object. The state
-  // and kinematics are worked on as local copies and the cold paths take and
-  // return values, so that nothing of the hot path's locals escapes to memory.
+  // The step itself. `before` and `after` may be the same object: the state
+  // is worked on where `after` lies, through a restrict pointer (nothing else
+  // the step reads can alias it, so values stay in registers between uses);
+  // the kinematics are a local copy, the cold paths take and return values.
   template <bool WithBond, bool WithUnbonded>
-  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_impl(const State& before, State& after, const Bond* bond,
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_impl(const State& before, State& after, const Bond* __restrict bond,
                                                      const ContactKinematics<T>& kinematics,
                                                      ContactLoads<T>& loads_out) const noexcept;
 
@@ -414,11 +415,13 @@ class ContactLaw {
 template <class T, Features F, class ContactShrink>
 template <bool WithBond, bool WithUnbonded>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_impl(
-    const State& before, State& after, const Bond* bond, const ContactKinematics<T>& kinematics,
+    const State& before, State& after, const Bond* __restrict bond, const ContactKinematics<T>& kinematics,
     ContactLoads<T>& loads_out) const noexcept -> Event {
   const auto& p = particle_.values();
-  const ContactKinematics<T> k = kinematics;  // locals: stores to the state cannot alias them
-  State s = before;
+  const ContactKinematics<T> k = kinematics;  // a local: stores to the state cannot alias it
+  if (&before != &after) after = before;
+  State* __restrict state = &after;  // from here on the state is reached only through this pointer
+  State& s = *state;
   ContactLoads<T> loads{};
   Event event{};
   const Vec3<T> n = k.normal;
@@ -473,7 +476,6 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
           loads = broken.loads;
         }
       }
-      after = s;
       loads_out = loads;
       return event;
     }
@@ -537,7 +539,6 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       }
     }
   }
-  after = s;
   loads_out = loads;
   return event;
 }
