@@ -558,7 +558,7 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
       for (int i = 0; i < 20000 && steps_after < 50; ++i) {
         const auto& k = path.next();
         const bool bonded = pure.bond != BondState::none;
-        bondlaw::ContactLoads<T> loads{T(1), T(2), T(3)};  // overwritten
+        bondlaw::ContactLoads<T> loads{{T(1), T(2), T(3)}, {T(4), T(5), T(6)}, T(7)};  // overwritten
         typename Law::Result r;
         typename Law::Event e;
         if (!bonded) {
