@@ -29,6 +29,9 @@ endif()
 
 if(BONDLAW_BUILD_TESTS)
   set(deck_dir ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME lammps_unbonded_pair
+           COMMAND bash ${deck_dir}/tests/unbonded_pair.sh $<TARGET_FILE:lmp_bondlaw> ${deck_dir}/in.unbonded_pair
+                   ${CMAKE_CURRENT_BINARY_DIR}/test_unbonded_pair)
   if(TARGET bonded_pair)
     add_test(NAME lammps_bonded_pair
              COMMAND bash ${deck_dir}/tests/bonded_pair.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:bonded_pair>
