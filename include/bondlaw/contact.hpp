@@ -389,9 +389,8 @@ class ContactLaw {
   }
 
   // Breakage of a serial bond: Modification 1 and the hand-over of the bond's
-  // loads to the unbonded contact (then limited by its peaks).
-  // The serial bond's history at breakage, what Modification 1 and the
-  // hand-over need (passed by value: the hot path's state stays in registers).
+  // loads to the unbonded contact (then limited by its peaks). The history it
+  // needs comes by value, so that the hot path's state stays in registers.
   struct SerialBondHistory {
     T reference_overlap;     // overlap at formation
     Vec3<T> shear_force;     // Fs,b
