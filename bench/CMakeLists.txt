@@ -6,8 +6,8 @@ set(BONDLAW_BENCH_ARCH "native" CACHE STRING "-march for bondlaw_bench (native: 
 target_compile_options(bondlaw_bench PRIVATE -march=${BONDLAW_BENCH_ARCH})
 # GCC's basic-block (SLP) vectorizer packs the scalar step's 3-vectors with
 # shuffles and spills: without it the scalar float step is ~1.6x faster and
-# the double one the same or faster; loops still vectorize. The flag docs/contact-law.md
-# recommends to hosts; the instruction counter uses it too.
+# the double one the same or faster; loops still vectorize. The flag
+# docs/contact-law.md recommends to hosts; the instruction counter uses it too.
 set(bondlaw_scalar_step_flags $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
 target_compile_options(bondlaw_bench PRIVATE ${bondlaw_scalar_step_flags})
 bondlaw_program(accuracy_study accuracy_study.cpp)

@@ -16,6 +16,9 @@ target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARN
 # The bond style's own code generation (LAMMPS itself is Debian's baseline
 # build): x86-64-v3 gives it FMA and three-operand AVX. Empty: the compiler's default.
 set(BONDLAW_LAMMPS_ARCH "" CACHE STRING "-march for bond_style bondlaw (empty: compiler default)")
+# GCC's basic-block (SLP) vectorizer costs the inlined bond step ~100 of its
+# instructions here (docs/contact-law.md): off for the bond style.
+target_compile_options(lmp_bondlaw PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
 if(BONDLAW_LAMMPS_ARCH)
   target_compile_options(lmp_bondlaw PRIVATE -march=${BONDLAW_LAMMPS_ARCH})
 endif()
