@@ -237,9 +237,7 @@ class ContactLaw {
                                                 const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
-    Result r;
-    r.event = step_impl<true, true>(state, r.state, &bond, k, r.loads);
-    return r;
+    return pure_step<true, true>(state, &bond, k);
   }
 
   // The bond's share only, for a host whose own contact model supplies the
@@ -253,17 +251,13 @@ class ContactLaw {
                                                      const ContactKinematics<T>& k) const noexcept
     requires(F.bonds)
   {
-    Result r;
-    r.event = step_impl<true, false>(state, r.state, &bond, k, r.loads);
-    return r;
+    return pure_step<true, false>(state, &bond, k);
   }
 
   // One step of a contact that has no bond constants (never bonded, or its
   // bond is gone). A state still marked bonded is stepped as unbonded.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const ContactKinematics<T>& k) const noexcept {
-    Result r;
-    r.event = step_impl<false, true>(state, r.state, nullptr, k, r.loads);
-    return r;
+    return pure_step<false, true>(state, nullptr, k);
   }
 
   // The same three steps in place, for hosts that keep the state in their own
@@ -323,6 +317,15 @@ class ContactLaw {
  private:
   BONDLAW_HOST_DEVICE T unbonded_radius(T R1, T R2) const noexcept {
     return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
+  }
+
+  // The pure steps: the state, loads and event in a Result.
+  template <bool WithBond, bool WithUnbonded>
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Result pure_step(const State& state, const Bond* bond,
+                                                     const ContactKinematics<T>& k) const noexcept {
+    Result r;
+    r.event = step_impl<WithBond, WithUnbonded>(state, r.state, bond, k, r.loads);
+    return r;
   }
 
   // The step itself. `before` and `after` may be the same object: the state
