@@ -23,6 +23,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem/options.hpp"
+
 namespace {
 
 using V = bondlaw::Vec3<double>;
@@ -36,10 +38,7 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) throw std::invalid_argument("missing value after " + a);
-    const char* v = argv[++i];
+  dem::parse_option_pairs(argc, argv, [&o](const std::string& a, const std::string& v) {
     if (a == "--bond") o.bond = v;
     else if (a == "--path") o.path = v;
     else if (a == "--csv") o.csv = v;
@@ -52,8 +51,9 @@ Options parse(int argc, char** argv) {
     else if (a == "--normal-force") o.normal_force = std::stod(v);
     else if (a == "--steps") o.steps = std::stol(v);
     else if (a == "--increment") o.increment = std::stod(v);
-    else throw std::invalid_argument("unknown option " + a);
-  }
+    else return false;
+    return true;
+  });
   if (o.bond != "parallel" && o.bond != "serial") throw std::invalid_argument("--bond must be serial or parallel");
   if (o.steps < 10) throw std::invalid_argument("--steps must be at least 10");
   if (!(o.increment >= 0)) throw std::invalid_argument("--increment must be >= 0 (0: the hand estimate)");

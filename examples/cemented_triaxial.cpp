@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "dem/dem.hpp"
+#include "dem/options.hpp"
 #include "dem/sample.hpp"
 
 namespace {
@@ -41,8 +42,7 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
+  dem::parse_option_pairs(argc, argv, [&o](const std::string& a, const std::string& v) {
     if (a == "--spheres") o.spheres = std::stoi(v);
     else if (a == "--contents") {
       o.contents.clear();
@@ -59,8 +59,9 @@ Options parse(int argc, char** argv) {
     else if (a == "--shear-steps") o.shear_steps = std::stol(v);
     else if (a == "--out") o.out = v;
     else if (a == "--profile-steps") o.profile_steps = std::stol(v);
-    else throw std::invalid_argument("unknown option " + a);
-  }
+    else return false;
+    return true;
+  });
   return o;
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "../../examples/dem/dem.hpp"
+#include "../../examples/dem/options.hpp"
 #include "../../examples/dem/sample.hpp"
 
 namespace {
@@ -29,17 +30,16 @@ struct Options {
 
 Options parse(int argc, char **argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
+  dem::parse_option_pairs(argc, argv, [&o](const std::string &a, const std::string &v) {
     if (a == "--spheres") o.spheres = std::stoi(v);
     else if (a == "--seed") o.seed = unsigned(std::stoul(v));
     else if (a == "--beta0") o.beta0 = std::stod(v);
     else if (a == "--w") o.w = std::stod(v);
     else if (a == "--m0") o.m0 = std::stod(v);
     else if (a == "--out") o.out = v;
-    else throw std::invalid_argument("unknown option " + a);
-  }
-  if (argc % 2 == 0) throw std::invalid_argument("options come in pairs: --name value");
+    else return false;
+    return true;
+  });
   if (o.spheres < 2) throw std::invalid_argument("--spheres must be at least 2");
   return o;
 }
