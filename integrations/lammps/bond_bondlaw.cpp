@@ -128,10 +128,7 @@ void BondBondlaw::coeff(int narg, char **arg) {
     c.tensile_strength = number(error, "sigma_t", arg[4]);
     c.beta_b = number(error, "beta_b", arg[5]);
     try {
-      (void)bondlaw::BondMaterial<double>({.youngs_modulus = c.youngs_modulus,
-                                           .poisson_ratio = c.poisson_ratio,
-                                           .compressive_strength = c.compressive_strength,
-                                           .tensile_strength = c.tensile_strength});
+      (void)c.material();  // validate now, where the user typed it
     } catch (const std::invalid_argument &e) {
       fail_all(error, std::string("bond_coeff bondlaw: ") + e.what());
     }
@@ -158,11 +155,7 @@ void BondBondlaw::build_laws() {
       laws_.emplace_back(particle, bondlaw::BondMaterial<double>{}, bondlaw::FailureFit<double>{}, post);
       continue;
     }
-    const bondlaw::BondMaterial<double> material({.youngs_modulus = c.youngs_modulus,
-                                                  .poisson_ratio = c.poisson_ratio,
-                                                  .compressive_strength = c.compressive_strength,
-                                                  .tensile_strength = c.tensile_strength});
-    laws_.emplace_back(particle, material, bondlaw::FailureFit<double>{}, post);
+    laws_.emplace_back(particle, c.material(), bondlaw::FailureFit<double>{}, post);
   }
 }
 

@@ -64,6 +64,13 @@ class BondBondlaw : public Bond {
   struct TypeCoefficients {
     double youngs_modulus = 0, poisson_ratio = 0, compressive_strength = 0, tensile_strength = 0, beta_b = 0;
     bool post_failure = false;
+    // The validated bond material (throws std::invalid_argument naming the bad parameter).
+    bondlaw::BondMaterial<double> material() const {
+      return bondlaw::BondMaterial<double>({.youngs_modulus = youngs_modulus,
+                                            .poisson_ratio = poisson_ratio,
+                                            .compressive_strength = compressive_strength,
+                                            .tensile_strength = tensile_strength});
+    }
   };
   struct Event {
     double step, tag1, tag2, mode, type, fn, fs2, fr2, ft2, normal_force;
