@@ -124,14 +124,19 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
     const T un = k_overlap[i];
     const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
     const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
-    // The scalar step's frame rotation: the matrix with bonds, vector by
-    // vector without; the matrix unpacked into locals (the vectorizer refuses
-    // it as a struct).
+    // The scalar step's frame rotation: the matrix with bonds, built once per
+    // contact and unpacked into locals (the vectorizer refuses it as a
+    // struct); vector by vector without bonds.
     const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
+    [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
+    if constexpr (F.bonds) {
+      const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
+      row_x = frame.row_x;
+      row_y = frame.row_y;
+      row_z = frame.row_z;
+    }
     const auto turn = [&](const Vec3<T>& v) {
       if constexpr (F.bonds) {
-        const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
-        const Vec3<T> row_x = frame.row_x, row_y = frame.row_y, row_z = frame.row_z;
         const Vec3<T> t{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
         return t - nrm * dot(t, nrm);
       } else {
