@@ -117,9 +117,22 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
   const T dt = k.dt;
   std::uint8_t* __restrict flag = flags;
 
+  // The byte-wide arrays go through lane-wide scratch blocks: a byte in the
+  // loop would make GCC step 16 or more contacts at once and spill.
+  using Lane = std::conditional_t<sizeof(T) >= 8, std::int64_t, std::int32_t>;
+  constexpr std::size_t block = 256;
+  alignas(64) Lane lane_state[block], lane_breakable[block], lane_check[block];
+  for (std::size_t start = 0; start < n; start += block) {
+  const std::size_t stop = std::min(n, start + block);
+  if constexpr (F.bonds)
+    for (std::size_t i = start; i < stop; ++i) {
+      lane_state[i - start] = c_bond_state[i];
+      lane_breakable[i - start] = (c_bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
+    }
+
   // Pass 1: every contact that cannot break this step; the loop vectorizes.
   BONDLAW_VECTORIZE
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = start; i < stop; ++i) {
     const Vec3<T> nrm = detail::load3(k_normal0, k_normal1, k_normal2, i);
     const T un = k_overlap[i];
     const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
@@ -159,10 +172,10 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
     T un0 = T(0);
     [[maybe_unused]] T reference = T(0);
     if constexpr (F.bonds) {
-      const std::uint8_t st = c_bond_state[i];
+      const Lane st = lane_state[i - start];
       bonded = st != 0;
-      serial = st == static_cast<std::uint8_t>(BondState::serial);
-      parallel = st == static_cast<std::uint8_t>(BondState::parallel);
+      serial = st == static_cast<Lane>(BondState::serial);
+      parallel = st == static_cast<Lane>(BondState::parallel);
       reference = c_reference_overlap[i];
       un0 = bonded ? T(0) : reference;
     }
@@ -233,7 +246,7 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
       if constexpr (F.rolling) upper += Mr2 * mr2 * bound_r[bin];
       if constexpr (F.twisting) upper += Mt2 * mr2 * bound_t[bin];
       const bool proven = (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
-      const bool breakable = (c_bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
+      const bool breakable = lane_breakable[i - start] != 0;
       must_check = bonded & breakable & !proven;
 
       const Vec3<T> bond_force = nrm * Fn_b + Fsb;
@@ -257,7 +270,9 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
     detail::store3(o_force0, o_force1, o_force2, i, force);
     detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
     o_normal_force[i] = normal_force;
-    flag[i] = must_check ? 1 : 0;
+    lane_check[i - start] = must_check ? 1 : 0;
+  }
+  for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
   }
 
 }
