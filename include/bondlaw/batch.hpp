@@ -371,9 +371,9 @@ struct NoBreakageHandler {
 };
 
 // Steps contacts [0, c.size) once; k and out must hold as many. `flags` is
-// scratch space of one byte per contact. `on_breakage(index, event)` is called
-// for each bond that breaks (from pass 2, in index order). Returns the number
-// of contacts stepped by the scalar pass.
+// scratch space of one byte per contact (left untouched without F.bonds).
+// `on_breakage(index, event)` is called for each bond that breaks (from pass
+// 2, in index order). Returns the number of contacts stepped by the scalar pass.
 template <class T, Features F, class Shrink, class OnBreakage = NoBreakageHandler>
 std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
                        const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage = OnBreakage{}) noexcept;

@@ -123,156 +123,157 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
   constexpr std::size_t block = 256;
   alignas(64) Lane lane_state[block], lane_breakable[block], lane_check[block];
   for (std::size_t start = 0; start < n; start += block) {
-  const std::size_t stop = std::min(n, start + block);
-  if constexpr (F.bonds)
+    const std::size_t stop = std::min(n, start + block);
+    if constexpr (F.bonds)
+      for (std::size_t i = start; i < stop; ++i) {
+        lane_state[i - start] = c_bond_state[i];
+        lane_breakable[i - start] = (c_bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
+      }
+
+    // Pass 1: every contact that cannot break this step; the loop vectorizes.
+    BONDLAW_VECTORIZE
     for (std::size_t i = start; i < stop; ++i) {
-      lane_state[i - start] = c_bond_state[i];
-      lane_breakable[i - start] = (c_bond_flags[i] & ContactView<T, F>::breakable_flag) != 0;
-    }
-
-  // Pass 1: every contact that cannot break this step; the loop vectorizes.
-  BONDLAW_VECTORIZE
-  for (std::size_t i = start; i < stop; ++i) {
-    const Vec3<T> nrm = detail::load3(k_normal0, k_normal1, k_normal2, i);
-    const T un = k_overlap[i];
-    const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
-    const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
-    // The scalar step's frame rotation: the matrix with bonds, built once per
-    // contact and unpacked into locals (the vectorizer refuses it as a
-    // struct); vector by vector without bonds.
-    const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
-    [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
-    if constexpr (F.bonds) {
-      const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
-      row_x = frame.row_x;
-      row_y = frame.row_y;
-      row_z = frame.row_z;
-    }
-    const auto turn = [&](const Vec3<T>& v) {
+      const Vec3<T> nrm = detail::load3(k_normal0, k_normal1, k_normal2, i);
+      const T un = k_overlap[i];
+      const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
+      const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
+      // The scalar step's frame rotation: the matrix with bonds, built once per
+      // contact and unpacked into locals (the vectorizer refuses it as a
+      // struct); vector by vector without bonds.
+      const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
+      [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
       if constexpr (F.bonds) {
-        const Vec3<T> t{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
-        return t - nrm * dot(t, nrm);
-      } else {
-        const Vec3<T> half_rotation = rotation * T(0.5);
-        return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm);
+        const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
+        row_x = frame.row_x;
+        row_y = frame.row_y;
+        row_z = frame.row_z;
       }
-    };
+      const auto turn = [&](const Vec3<T>& v) {
+        if constexpr (F.bonds) {
+          const Vec3<T> t{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
+          return t - nrm * dot(t, nrm);
+        } else {
+          const Vec3<T> half_rotation = rotation * T(0.5);
+          return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm);
+        }
+      };
 
-    const Vec3<T> Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
-    const Vec3<T> Fs_turned = turn(Fs_old);
-    const Vec3<T> shear_increment = (vc - nrm * dot(vc, nrm)) * dt;
-    const T twist_rate = dot(w, nrm);
-    [[maybe_unused]] const Vec3<T> roll_increment = (w - nrm * twist_rate) * dt;
-    [[maybe_unused]] const T twist_increment = twist_rate * dt;
-    const T R = harmonic_mean_radius(k_radius1[i], k_radius2[i]);
-    const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
+      const Vec3<T> Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
+      const Vec3<T> Fs_turned = turn(Fs_old);
+      const Vec3<T> shear_increment = (vc - nrm * dot(vc, nrm)) * dt;
+      const T twist_rate = dot(w, nrm);
+      [[maybe_unused]] const Vec3<T> roll_increment = (w - nrm * twist_rate) * dt;
+      [[maybe_unused]] const T twist_increment = twist_rate * dt;
+      const T R = harmonic_mean_radius(k_radius1[i], k_radius2[i]);
+      const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
 
-    // Every load is unconditional: a load under a condition blocks if-conversion.
-    bool bonded = false, serial = false, parallel = false;
-    T un0 = T(0);
-    [[maybe_unused]] T reference = T(0);
-    if constexpr (F.bonds) {
-      const Lane st = lane_state[i - start];
-      bonded = st != 0;
-      serial = st == static_cast<Lane>(BondState::serial);
-      parallel = st == static_cast<Lane>(BondState::parallel);
-      reference = c_reference_overlap[i];
-      un0 = bonded ? T(0) : reference;
+      // Every load is unconditional: a load under a condition blocks if-conversion.
+      bool bonded = false, serial = false, parallel = false;
+      T un0 = T(0);
+      [[maybe_unused]] T reference = T(0);
+      if constexpr (F.bonds) {
+        const Lane st = lane_state[i - start];
+        bonded = st != 0;
+        serial = st == static_cast<Lane>(BondState::serial);
+        parallel = st == static_cast<Lane>(BondState::parallel);
+        reference = c_reference_overlap[i];
+        un0 = bonded ? T(0) : reference;
+      }
+
+      // Unbonded contact (Table 1).
+      const T Fn_p = std::max(T(0), Kn_p * (un - un0));
+      const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
+      const Vec3<T> Fs_p =
+          detail::limit_magnitude_select(Fs_turned + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
+      Vec3<T> force = nrm * Fn_p + Fs_p;
+      Vec3<T> moment{};
+      T normal_force = Fn_p;
+      [[maybe_unused]] Vec3<T> Mr_p{}, Mr_old{};
+      [[maybe_unused]] T Mt_p{}, Mt_old{}, slip_old{}, slip_new{};
+      if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
+      if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
+      if constexpr (F.modification2) slip_old = c_slip[i];
+      if constexpr (F.rolling || F.twisting) {
+        T Rc = contact_radius(p.contact_size_factor, R);
+        if constexpr (F.modification2) {
+          const T Rc0 = c_initial_contact_radius[i];
+          const bool wearing = Rc0 > T(0);
+          const T slid = slip_old + norm(shear_increment);
+          slip_new = wearing ? slid : slip_old;
+          Rc = wearing ? std::max(Rc, shrink(Rc0, Rc, slip_new)) : Rc;
+        }
+        if constexpr (F.rolling) {
+          Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+                                                rolling_limit(p.crushing_factor, Fn_p, Rc));
+          moment = Mr_p;
+        }
+        if constexpr (F.twisting) {
+          Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                     twisting_limit(p.friction, Fn_p, Rc));
+          moment += nrm * Mt_p;
+        }
+      }
+
+      bool must_check = false;
+      if constexpr (F.bonds) {
+        // Bond springs: Table 2 (parallel) or the series springs (serial), same form.
+        const T Fn_b = c_normal_stiffness[i] * (un - reference);
+        const Vec3<T> Fsb_old = detail::load3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i);
+        const Vec3<T> Fsb = turn(Fsb_old) + shear_increment * c_shear_stiffness[i];
+        Vec3<T> bond_moment{};
+        T Mr2 = T(0), Mt2 = T(0);
+        [[maybe_unused]] Vec3<T> Mrb{}, Mrb_old{};
+        [[maybe_unused]] T Mtb{}, Mtb_old{};
+        if constexpr (F.rolling) {
+          Mrb_old = detail::load3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i);
+          Mrb = turn(Mrb_old) + roll_increment * c_rolling_stiffness[i];
+          bond_moment = Mrb;
+          Mr2 = squared_norm(Mrb);
+        }
+        if constexpr (F.twisting) {
+          Mtb_old = c_bond_twisting_moment[i];
+          Mtb = Mtb_old + twist_increment * c_twisting_stiffness[i];
+          bond_moment += nrm * Mtb;
+          Mt2 = Mtb * Mtb;
+        }
+        // check_failure's fast bound, branch-free; anything it cannot prove goes to pass 2.
+        const T inv_range = c_inv_normal_range[i], inv_moment = c_inv_moment_range[i];
+        const T fn = (Fn_b + c_tensile_strength[i]) * inv_range;
+        const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
+        const int bin = FailureFit<T>::bin_of(fn_clamped);
+        const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
+        T upper = squared_norm(Fsb) * nr2 * bound_s[bin];
+        if constexpr (F.rolling) upper += Mr2 * mr2 * bound_r[bin];
+        if constexpr (F.twisting) upper += Mt2 * mr2 * bound_t[bin];
+        const bool proven = (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
+        const bool breakable = lane_breakable[i - start] != 0;
+        must_check = bonded & breakable & !proven;
+
+        const Vec3<T> bond_force = nrm * Fn_b + Fsb;
+        force = serial ? bond_force : (parallel ? force + bond_force : force);
+        moment = serial ? bond_moment : (parallel ? moment + bond_moment : moment);
+        normal_force = serial ? Fn_b : (parallel ? normal_force + Fn_b : normal_force);
+
+        const bool advance_bond = bonded & !must_check;
+        detail::store3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i, detail::select(advance_bond, Fsb, Fsb_old));
+        if constexpr (F.rolling) detail::store3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i, detail::select(advance_bond, Mrb, Mrb_old));
+        if constexpr (F.twisting) c_bond_twisting_moment[i] = advance_bond ? Mtb : Mtb_old;
+      }
+
+      // Unbonded histories advance unless the contact is a serial bond (locked)
+      // or waits for pass 2.
+      const bool advance_unbonded = !serial & !must_check;
+      detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
+      if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
+      if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
+      if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
+      detail::store3(o_force0, o_force1, o_force2, i, force);
+      detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
+      o_normal_force[i] = normal_force;
+      if constexpr (F.bonds) lane_check[i - start] = must_check ? 1 : 0;
     }
-
-    // Unbonded contact (Table 1).
-    const T Fn_p = std::max(T(0), Kn_p * (un - un0));
-    const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-    const Vec3<T> Fs_p =
-        detail::limit_magnitude_select(Fs_turned + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-    Vec3<T> force = nrm * Fn_p + Fs_p;
-    Vec3<T> moment{};
-    T normal_force = Fn_p;
-    [[maybe_unused]] Vec3<T> Mr_p{}, Mr_old{};
-    [[maybe_unused]] T Mt_p{}, Mt_old{}, slip_old{}, slip_new{};
-    if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
-    if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
-    if constexpr (F.modification2) slip_old = c_slip[i];
-    if constexpr (F.rolling || F.twisting) {
-      T Rc = contact_radius(p.contact_size_factor, R);
-      if constexpr (F.modification2) {
-        const T Rc0 = c_initial_contact_radius[i];
-        const bool wearing = Rc0 > T(0);
-        const T slid = slip_old + norm(shear_increment);
-        slip_new = wearing ? slid : slip_old;
-        Rc = wearing ? std::max(Rc, shrink(Rc0, Rc, slip_new)) : Rc;
-      }
-      if constexpr (F.rolling) {
-        Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
-                                              rolling_limit(p.crushing_factor, Fn_p, Rc));
-        moment = Mr_p;
-      }
-      if constexpr (F.twisting) {
-        Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
-                                   twisting_limit(p.friction, Fn_p, Rc));
-        moment += nrm * Mt_p;
-      }
-    }
-
-    bool must_check = false;
-    if constexpr (F.bonds) {
-      // Bond springs: Table 2 (parallel) or the series springs (serial), same form.
-      const T Fn_b = c_normal_stiffness[i] * (un - reference);
-      const Vec3<T> Fsb_old = detail::load3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i);
-      const Vec3<T> Fsb = turn(Fsb_old) + shear_increment * c_shear_stiffness[i];
-      Vec3<T> bond_moment{};
-      T Mr2 = T(0), Mt2 = T(0);
-      [[maybe_unused]] Vec3<T> Mrb{}, Mrb_old{};
-      [[maybe_unused]] T Mtb{}, Mtb_old{};
-      if constexpr (F.rolling) {
-        Mrb_old = detail::load3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i);
-        Mrb = turn(Mrb_old) + roll_increment * c_rolling_stiffness[i];
-        bond_moment = Mrb;
-        Mr2 = squared_norm(Mrb);
-      }
-      if constexpr (F.twisting) {
-        Mtb_old = c_bond_twisting_moment[i];
-        Mtb = Mtb_old + twist_increment * c_twisting_stiffness[i];
-        bond_moment += nrm * Mtb;
-        Mt2 = Mtb * Mtb;
-      }
-      // check_failure's fast bound, branch-free; anything it cannot prove goes to pass 2.
-      const T inv_range = c_inv_normal_range[i], inv_moment = c_inv_moment_range[i];
-      const T fn = (Fn_b + c_tensile_strength[i]) * inv_range;
-      const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
-      const int bin = FailureFit<T>::bin_of(fn_clamped);
-      const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
-      T upper = squared_norm(Fsb) * nr2 * bound_s[bin];
-      if constexpr (F.rolling) upper += Mr2 * mr2 * bound_r[bin];
-      if constexpr (F.twisting) upper += Mt2 * mr2 * bound_t[bin];
-      const bool proven = (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
-      const bool breakable = lane_breakable[i - start] != 0;
-      must_check = bonded & breakable & !proven;
-
-      const Vec3<T> bond_force = nrm * Fn_b + Fsb;
-      force = serial ? bond_force : (parallel ? force + bond_force : force);
-      moment = serial ? bond_moment : (parallel ? moment + bond_moment : moment);
-      normal_force = serial ? Fn_b : (parallel ? normal_force + Fn_b : normal_force);
-
-      const bool advance_bond = bonded & !must_check;
-      detail::store3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i, detail::select(advance_bond, Fsb, Fsb_old));
-      if constexpr (F.rolling) detail::store3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i, detail::select(advance_bond, Mrb, Mrb_old));
-      if constexpr (F.twisting) c_bond_twisting_moment[i] = advance_bond ? Mtb : Mtb_old;
-    }
-
-    // Unbonded histories advance unless the contact is a serial bond (locked)
-    // or waits for pass 2.
-    const bool advance_unbonded = !serial & !must_check;
-    detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
-    if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
-    if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
-    if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
-    detail::store3(o_force0, o_force1, o_force2, i, force);
-    detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
-    o_normal_force[i] = normal_force;
-    lane_check[i - start] = must_check ? 1 : 0;
-  }
-  for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
+    if constexpr (F.bonds)  // without bonds nothing is ever flagged: flags stay untouched
+      for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
   }
 
 }
@@ -297,8 +298,8 @@ std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T,
       out.set(i, r.loads);
       if (r.event.occurred()) on_breakage(i, r.event);
     }
-  }
-  return flagged;
+}
+return flagged;
 }
 
 }  // namespace bondlaw
