@@ -10,6 +10,25 @@ foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 
+# The batched pass again, compiled for this machine's vector units (the
+# benchmarks' setting: the AVX-512 or AVX2 code must agree with the scalar
+# step too). Without contraction both paths do the same operations (16 eps);
+# with it, as a host builds, each path contracts a * b + c into FMAs where it
+# likes and the histories drift apart by a few ulps a step (64 eps).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
+if(BONDLAW_HAVE_MARCH_NATIVE)
+  foreach(variant IN ITEMS native native_fma)
+    add_executable(test_batch_${variant} test_batch.cpp)
+    target_link_libraries(test_batch_${variant} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
+                          bondlaw_project_flags)
+    target_compile_options(test_batch_${variant} PRIVATE -march=native)
+    add_test(NAME batch_${variant} COMMAND test_batch_${variant})
+  endforeach()
+  target_compile_options(test_batch_native PRIVATE -ffp-contract=off)
+  target_compile_definitions(test_batch_native_fma PRIVATE BONDLAW_TEST_BATCH_EPS=64)
+endif()
+
 # A consumer project builds against the installed package (find_package).
 if(NOT BONDLAW_SANITIZE)
   add_test(NAME install_and_consume

@@ -13,9 +13,18 @@ using bondlaw::Vec3;
 
 namespace {
 
+// Both paths do the same operations, so they agree to a few ulps per step;
+// the histories carry those differences on, step after step. Where the
+// compiler contracts a * b + c into one FMA in one path and not in the other
+// (-march with FMA and the default -ffp-contract=fast), the difference after
+// the 300 steps here was measured at 17-32 eps: that build sets a wider bound.
+#ifndef BONDLAW_TEST_BATCH_EPS
+#define BONDLAW_TEST_BATCH_EPS 16
+#endif
+
 template <class T>
 T close_enough(const Vec3<T>& a, const Vec3<T>& b, T scale) {
-  return bondlaw::norm(a - b) <= 16 * test::eps<T> * scale;
+  return bondlaw::norm(a - b) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * scale;
 }
 
 template <class T, bondlaw::Features F>

@@ -24,8 +24,10 @@ namespace bondlaw {
 
 namespace detail {
 
+// By value: a conditional over two references selects an address, and Clang
+// will not vectorize a loop that loads through one (the same for Rc below).
 template <class T>
-BONDLAW_HOST_DEVICE inline Vec3<T> select(bool c, const Vec3<T>& a, const Vec3<T>& b) noexcept {
+BONDLAW_HOST_DEVICE inline Vec3<T> select(bool c, Vec3<T> a, Vec3<T> b) noexcept {
   return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
 }
 
@@ -51,61 +53,61 @@ BONDLAW_INLINE Vec3<T> limit_magnitude_select(const Vec3<T>& v, T limit) noexcep
 }
 
 // Pass 1, a function of its own so that its vectorization does not depend on
-// where step_batch is called from. Every array pointer is a __restrict local:
-// the loop then needs no alias checks between its ~30 arrays.
+// where step_batch is called from. Every array is a __restrict parameter: the
+// loop then needs no alias checks between its ~45 arrays (GCC honours
+// restrict on locals too; Clang only on parameters).
 template <class T, Features F, class Shrink>
-BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
-                                       const KinematicsView<T>& k, const LoadsView<T>& out,
-                                       std::uint8_t* flags) noexcept {
-  const std::size_t n = c.size;
-  T* __restrict c_shear_force0 = c.shear_force[0];
-  T* __restrict c_shear_force1 = c.shear_force[1];
-  T* __restrict c_shear_force2 = c.shear_force[2];
-  T* __restrict c_rolling_moment0 = c.rolling_moment[0];
-  T* __restrict c_rolling_moment1 = c.rolling_moment[1];
-  T* __restrict c_rolling_moment2 = c.rolling_moment[2];
-  T* __restrict c_bond_shear_force0 = c.bond_shear_force[0];
-  T* __restrict c_bond_shear_force1 = c.bond_shear_force[1];
-  T* __restrict c_bond_shear_force2 = c.bond_shear_force[2];
-  T* __restrict c_bond_rolling_moment0 = c.bond_rolling_moment[0];
-  T* __restrict c_bond_rolling_moment1 = c.bond_rolling_moment[1];
-  T* __restrict c_bond_rolling_moment2 = c.bond_rolling_moment[2];
-  T* __restrict c_twisting_moment = c.twisting_moment;
-  T* __restrict c_bond_twisting_moment = c.bond_twisting_moment;
-  T* __restrict c_reference_overlap = c.reference_overlap;
-  T* __restrict c_slip = c.slip;
-  T* __restrict c_initial_contact_radius = c.initial_contact_radius;
-  T* __restrict c_normal_stiffness = c.normal_stiffness;
-  T* __restrict c_shear_stiffness = c.shear_stiffness;
-  T* __restrict c_rolling_stiffness = c.rolling_stiffness;
-  T* __restrict c_twisting_stiffness = c.twisting_stiffness;
-  T* __restrict c_tensile_strength = c.tensile_strength;
-  T* __restrict c_inv_normal_range = c.inv_normal_range;
-  T* __restrict c_inv_moment_range = c.inv_moment_range;
-  std::uint8_t* __restrict c_bond_state = c.bond_state;
-  std::uint8_t* __restrict c_bond_flags = c.bond_flags;
-  const T* __restrict k_normal0 = k.normal[0];
-  const T* __restrict k_normal1 = k.normal[1];
-  const T* __restrict k_normal2 = k.normal[2];
-  const T* __restrict k_contact_velocity0 = k.contact_velocity[0];
-  const T* __restrict k_contact_velocity1 = k.contact_velocity[1];
-  const T* __restrict k_contact_velocity2 = k.contact_velocity[2];
-  const T* __restrict k_relative_angular_velocity0 = k.relative_angular_velocity[0];
-  const T* __restrict k_relative_angular_velocity1 = k.relative_angular_velocity[1];
-  const T* __restrict k_relative_angular_velocity2 = k.relative_angular_velocity[2];
-  const T* __restrict k_frame_rotation0 = k.frame_rotation[0];
-  const T* __restrict k_frame_rotation1 = k.frame_rotation[1];
-  const T* __restrict k_frame_rotation2 = k.frame_rotation[2];
-  const T* __restrict k_overlap = k.overlap;
-  const T* __restrict k_radius1 = k.radius1;
-  const T* __restrict k_radius2 = k.radius2;
-  T* __restrict o_force0 = out.force[0];
-  T* __restrict o_force1 = out.force[1];
-  T* __restrict o_force2 = out.force[2];
-  T* __restrict o_moment0 = out.moment[0];
-  T* __restrict o_moment1 = out.moment[1];
-  T* __restrict o_moment2 = out.moment[2];
-  T* __restrict o_normal_force = out.normal_force;
+BONDLAW_NOINLINE void step_batch_pass1_arrays(
+    const ContactLaw<T, F, Shrink>& law, const std::size_t n, const T dt,
+    [[maybe_unused]] T* __restrict c_shear_force0,
+    [[maybe_unused]] T* __restrict c_shear_force1,
+    [[maybe_unused]] T* __restrict c_shear_force2,
+    [[maybe_unused]] T* __restrict c_rolling_moment0,
+    [[maybe_unused]] T* __restrict c_rolling_moment1,
+    [[maybe_unused]] T* __restrict c_rolling_moment2,
+    [[maybe_unused]] T* __restrict c_bond_shear_force0,
+    [[maybe_unused]] T* __restrict c_bond_shear_force1,
+    [[maybe_unused]] T* __restrict c_bond_shear_force2,
+    [[maybe_unused]] T* __restrict c_bond_rolling_moment0,
+    [[maybe_unused]] T* __restrict c_bond_rolling_moment1,
+    [[maybe_unused]] T* __restrict c_bond_rolling_moment2,
+    [[maybe_unused]] T* __restrict c_twisting_moment,
+    [[maybe_unused]] T* __restrict c_bond_twisting_moment,
+    [[maybe_unused]] T* __restrict c_reference_overlap,
+    [[maybe_unused]] T* __restrict c_slip,
+    [[maybe_unused]] T* __restrict c_initial_contact_radius,
+    [[maybe_unused]] T* __restrict c_normal_stiffness,
+    [[maybe_unused]] T* __restrict c_shear_stiffness,
+    [[maybe_unused]] T* __restrict c_rolling_stiffness,
+    [[maybe_unused]] T* __restrict c_twisting_stiffness,
+    [[maybe_unused]] T* __restrict c_tensile_strength,
+    [[maybe_unused]] T* __restrict c_inv_normal_range,
+    [[maybe_unused]] T* __restrict c_inv_moment_range,
+    [[maybe_unused]] std::uint8_t* __restrict c_bond_state,
+    [[maybe_unused]] std::uint8_t* __restrict c_bond_flags,
+    [[maybe_unused]] const T* __restrict k_normal0,
+    [[maybe_unused]] const T* __restrict k_normal1,
+    [[maybe_unused]] const T* __restrict k_normal2,
+    [[maybe_unused]] const T* __restrict k_contact_velocity0,
+    [[maybe_unused]] const T* __restrict k_contact_velocity1,
+    [[maybe_unused]] const T* __restrict k_contact_velocity2,
+    [[maybe_unused]] const T* __restrict k_relative_angular_velocity0,
+    [[maybe_unused]] const T* __restrict k_relative_angular_velocity1,
+    [[maybe_unused]] const T* __restrict k_relative_angular_velocity2,
+    [[maybe_unused]] const T* __restrict k_frame_rotation0,
+    [[maybe_unused]] const T* __restrict k_frame_rotation1,
+    [[maybe_unused]] const T* __restrict k_frame_rotation2,
+    [[maybe_unused]] const T* __restrict k_overlap,
+    [[maybe_unused]] const T* __restrict k_radius1,
+    [[maybe_unused]] const T* __restrict k_radius2,
+    [[maybe_unused]] T* __restrict o_force0,
+    [[maybe_unused]] T* __restrict o_force1,
+    [[maybe_unused]] T* __restrict o_force2,
+    [[maybe_unused]] T* __restrict o_moment0,
+    [[maybe_unused]] T* __restrict o_moment1,
+    [[maybe_unused]] T* __restrict o_moment2,
+    [[maybe_unused]] T* __restrict o_normal_force,
+    [[maybe_unused]] std::uint8_t* __restrict flag) noexcept {
   // Parameters by value: a load through a reference inside the loop could
   // alias the stores, which stops the vectorizer.
   const auto p = law.particle().values();
@@ -114,8 +116,6 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
   [[maybe_unused]] const T* bound_s = fit.inverse_squared_lower_bounds(0);
   [[maybe_unused]] const T* bound_r = fit.inverse_squared_lower_bounds(1);
   [[maybe_unused]] const T* bound_t = fit.inverse_squared_lower_bounds(2);
-  const T dt = k.dt;
-  std::uint8_t* __restrict flag = flags;
 
   // The byte-wide arrays go through lane-wide scratch blocks: a byte in the
   // loop would make GCC step 16 or more contacts at once and spill.
@@ -200,7 +200,9 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
           const bool wearing = Rc0 > T(0);
           const T slid = slip_old + norm(shear_increment);
           slip_new = wearing ? slid : slip_old;
-          Rc = wearing ? std::max(Rc, shrink(Rc0, Rc, slip_new)) : Rc;
+          // By value: std::max returns a reference (see select).
+          const T worn = std::max(Rc, shrink(Rc0, Rc, slip_new));
+          Rc = wearing ? worn : Rc;
         }
         if constexpr (F.rolling) {
           Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
@@ -276,6 +278,62 @@ BONDLAW_NOINLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, cons
       for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
   }
 
+}
+
+template <class T, Features F, class Shrink>
+BONDLAW_INLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+                                     const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags) noexcept {
+  step_batch_pass1_arrays(
+      law, c.size, k.dt,
+      c.shear_force[0],
+      c.shear_force[1],
+      c.shear_force[2],
+      c.rolling_moment[0],
+      c.rolling_moment[1],
+      c.rolling_moment[2],
+      c.bond_shear_force[0],
+      c.bond_shear_force[1],
+      c.bond_shear_force[2],
+      c.bond_rolling_moment[0],
+      c.bond_rolling_moment[1],
+      c.bond_rolling_moment[2],
+      c.twisting_moment,
+      c.bond_twisting_moment,
+      c.reference_overlap,
+      c.slip,
+      c.initial_contact_radius,
+      c.normal_stiffness,
+      c.shear_stiffness,
+      c.rolling_stiffness,
+      c.twisting_stiffness,
+      c.tensile_strength,
+      c.inv_normal_range,
+      c.inv_moment_range,
+      c.bond_state,
+      c.bond_flags,
+      k.normal[0],
+      k.normal[1],
+      k.normal[2],
+      k.contact_velocity[0],
+      k.contact_velocity[1],
+      k.contact_velocity[2],
+      k.relative_angular_velocity[0],
+      k.relative_angular_velocity[1],
+      k.relative_angular_velocity[2],
+      k.frame_rotation[0],
+      k.frame_rotation[1],
+      k.frame_rotation[2],
+      k.overlap,
+      k.radius1,
+      k.radius2,
+      out.force[0],
+      out.force[1],
+      out.force[2],
+      out.moment[0],
+      out.moment[1],
+      out.moment[2],
+      out.normal_force,
+      flags);
 }
 
 }  // namespace detail
