@@ -252,8 +252,8 @@ BONDLAW_NOINLINE void step_batch_pass1_arrays(
         must_check = bonded & breakable & !proven;
 
         const Vec3<T> bond_force = nrm * Fn_b + Fsb;
-        force = serial ? bond_force : (parallel ? force + bond_force : force);
-        moment = serial ? bond_moment : (parallel ? moment + bond_moment : moment);
+        force = detail::select(serial, bond_force, detail::select(parallel, force + bond_force, force));
+        moment = detail::select(serial, bond_moment, detail::select(parallel, moment + bond_moment, moment));
         normal_force = serial ? Fn_b : (parallel ? normal_force + Fn_b : normal_force);
 
         const bool advance_bond = bonded & !must_check;
