@@ -20,6 +20,16 @@
 #define BONDLAW_VECTORIZE
 #endif
 
+// GCC schedules the kernel's ~1300 instructions per iteration better for
+// register pressure with its first scheduling pass on (off by default on
+// x86): ~10 % faster (docs/performance.md). Only the kernel: the scalar step
+// gains nothing from it and grows by up to 34 instructions.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__CUDACC__)
+#define BONDLAW_KERNEL_SCHEDULING __attribute__((optimize("schedule-insns", "sched-pressure")))
+#else
+#define BONDLAW_KERNEL_SCHEDULING
+#endif
+
 namespace bondlaw {
 
 namespace detail {
@@ -57,7 +67,7 @@ BONDLAW_INLINE Vec3<T> limit_magnitude_select(const Vec3<T>& v, T limit) noexcep
 // loop then needs no alias checks between its ~45 arrays (GCC honours
 // restrict on locals too; Clang only on parameters).
 template <class T, Features F, class Shrink>
-BONDLAW_NOINLINE void step_batch_pass1_arrays(
+BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
     const ContactLaw<T, F, Shrink>& law, const std::size_t n, const T dt,
     [[maybe_unused]] T* __restrict c_shear_force0,
     [[maybe_unused]] T* __restrict c_shear_force1,
