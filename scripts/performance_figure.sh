@@ -3,21 +3,28 @@
 # as docs/figures/step_cost.png. Minimum of 5 interleaved repetitions each.
 # Usage: scripts/performance_figure.sh [gcc-build-dir] [clang-build-dir]
 #   (Release builds with benchmarks; missing ones are configured and built here)
+# GCC_MIN=file CLANG_MIN=file: draw from earlier scripts/bench_min.sh output
+# instead (the numbers of a table in docs/performance.md, say).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 gcc_build=${1:-build-bench-gcc}
 clang_build=${2:-build-bench-clang}
 bash scripts/setup.sh gnuplot-nox
-for pair in "$gcc_build g++" "$clang_build clang++"; do
-  set -- $pair
-  [ -x "$1/bench/bondlaw_bench" ] || {
-    CXX=$2 cmake -S . -B "$1" -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_TESTS=OFF >/dev/null
-    cmake --build "$1" -j"$(nproc)" --target bondlaw_bench
-  }
-done
 data=$(mktemp -d)
-bash scripts/bench_min.sh "$gcc_build" '^step/.*/double/' 5 0.15 > "$data/gcc.txt"
-bash scripts/bench_min.sh "$clang_build" '^step/batched/.*/double/' 5 0.15 > "$data/clang.txt"
+if [ -n "${GCC_MIN:-}" ] && [ -n "${CLANG_MIN:-}" ]; then
+  cp "$GCC_MIN" "$data/gcc.txt"
+  cp "$CLANG_MIN" "$data/clang.txt"
+else
+  for pair in "$gcc_build g++" "$clang_build clang++"; do
+    set -- $pair
+    [ -x "$1/bench/bondlaw_bench" ] || {
+      CXX=$2 cmake -S . -B "$1" -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_TESTS=OFF >/dev/null
+      cmake --build "$1" -j"$(nproc)" --target bondlaw_bench
+    }
+  done
+  bash scripts/bench_min.sh "$gcc_build" '^step/.*/double/' 5 0.15 > "$data/gcc.txt"
+  bash scripts/bench_min.sh "$clang_build" '^step/batched/.*/double/' 5 0.15 > "$data/clang.txt"
+fi
 # One row per case: label, scalar 1e6, batched 1e3, batched 1e6 (GCC), batched 1e3, 1e6 (Clang).
 awk 'FNR == NR { clang[$1] = $3; next } { gcc[$1] = $3 }
   END {
