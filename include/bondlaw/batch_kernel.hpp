@@ -148,8 +148,8 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
       const Vec3<T> vc = detail::load3(k_contact_velocity0, k_contact_velocity1, k_contact_velocity2, i);
       const Vec3<T> w = detail::load3(k_relative_angular_velocity0, k_relative_angular_velocity1, k_relative_angular_velocity2, i);
       // The scalar step's frame rotation: the matrix with bonds, built once per
-      // contact and unpacked into locals (the vectorizer refuses it as a
-      // struct); vector by vector without bonds.
+      // contact and kept as locals (GCC will not vectorize the loop with the
+      // struct alive across it); vector by vector without bonds.
       const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
       [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
       if constexpr (F.bonds) {
@@ -160,8 +160,7 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
       }
       const auto turn = [&](const Vec3<T>& v) {
         if constexpr (F.bonds) {
-          const Vec3<T> t{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
-          return t - nrm * dot(t, nrm);
+          return detail::FrameTurn<T>{row_x, row_y, row_z, nrm}(v);  // the scalar step's turn, same operations
         } else {
           const Vec3<T> half_rotation = rotation * T(0.5);
           return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm);
@@ -287,7 +286,6 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
     if constexpr (F.bonds)  // without bonds nothing is ever flagged: flags stay untouched
       for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
   }
-
 }
 
 template <class T, Features F, class Shrink>
