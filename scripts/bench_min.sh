@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Minimum (and median) ns per contact-step over interleaved repetitions: on a
-# shared, noisy machine the minimum is the number that repeats.
+# ns per contact-step over interleaved repetitions: the minimum, then every
+# run. On a shared, noisy machine the minimum is the number that repeats.
 # Usage: scripts/bench_min.sh [build-dir] [filter-regex] [repetitions] [min-time-seconds]
 set -euo pipefail
 exe=${1:-build}/bench/bondlaw_bench
