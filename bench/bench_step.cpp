@@ -3,6 +3,8 @@
 //   case:     unbonded_sliding (slider active), parallel_intact, serial_intact
 //   features: full (the paper's model) or minimal (the cheapest set that runs the case);
 //             unbonded_only is also measured for the unbonded case
+// step_bond/<path>/<case>/full/<scalar>/<contacts>: the bond's share only
+// (step_bond_in_place, step_batch_bonds), for hosts with their own contact model.
 // Each iteration steps every contact once. States, bond constants and loads
 // are per contact (1e6: out of cache, as in a host); kinematics come from an
 // in-cache pool of 1024 records (a host derives them from particle arrays),
@@ -22,7 +24,7 @@ using scenes::Case;
 using scenes::Scene;
 using scenes::pool_size;
 
-template <class T, Features F>
+template <class T, Features F, bool BondOnly = false>
 void scalar_path(benchmark::State& bm, Case c) {
   const std::size_t n = static_cast<std::size_t>(bm.range(0));
   Scene<T, F> scene(c, n);
@@ -30,7 +32,7 @@ void scalar_path(benchmark::State& bm, Case c) {
   const bool bonded = !scene.bonds.empty();
   std::size_t breaks = 0, iteration = 0;
   for (auto _ : bm) {
-    breaks += scenes::scalar_sweep(scene, loads, iteration++ & 1);
+    breaks += scenes::scalar_sweep<T, F, BondOnly>(scene, loads, iteration++ & 1);
     benchmark::ClobberMemory();
   }
   if (breaks) bm.SkipWithError("a bond broke: the benchmark must stay intact");
@@ -40,7 +42,7 @@ void scalar_path(benchmark::State& bm, Case c) {
   bm.counters["scalar_pass_share"] = 1.0;
 }
 
-template <class T, Features F>
+template <class T, Features F, bool BondOnly = false>
 void batched_path(benchmark::State& bm, Case c) {
   const std::size_t n = static_cast<std::size_t>(bm.range(0));
   Scene<T, F> scene(c, n);
@@ -65,8 +67,13 @@ void batched_path(benchmark::State& bm, Case c) {
     // The in-cache kinematics pool serves each run of pool_size contacts.
     for (std::size_t begin = 0; begin < n; begin += pool_size) {
       const std::size_t count = std::min(pool_size, n - begin);
-      slow += bondlaw::step_batch(scene.law, view.slice(begin, count), k.slice(0, count),
-                                  loads_view.slice(begin, count), flags.data() + begin);
+      const auto contacts_now = view.slice(begin, count);
+      const auto k_now = k.slice(0, count);
+      const auto loads_now = loads_view.slice(begin, count);
+      if constexpr (BondOnly)
+        slow += bondlaw::step_batch_bonds(scene.law, contacts_now, k_now, loads_now, flags.data() + begin);
+      else
+        slow += bondlaw::step_batch(scene.law, contacts_now, k_now, loads_now, flags.data() + begin);
     }
     benchmark::ClobberMemory();
   }
@@ -81,13 +88,15 @@ const char* scalar_name() {
   return sizeof(T) == 8 ? "double" : "float";
 }
 
-template <class T, Features F>
+template <class T, Features F, bool BondOnly = false>
 void register_case(Case c, const char* case_name, const char* features_name) {
   for (const std::string path : {"scalar", "batched"}) {
-    const std::string name = "step/" + path + "/" + case_name + "/" + features_name + "/" + scalar_name<T>();
-    auto* b = path == "scalar"
-                  ? benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& s) { scalar_path<T, F>(s, c); })
-                  : benchmark::RegisterBenchmark(name.c_str(), [c](benchmark::State& s) { batched_path<T, F>(s, c); });
+    const std::string name = std::string(BondOnly ? "step_bond/" : "step/") + path + "/" + case_name + "/" +
+                             features_name + "/" + scalar_name<T>();
+    auto* b = path == "scalar" ? benchmark::RegisterBenchmark(
+                                     name.c_str(), [c](benchmark::State& s) { scalar_path<T, F, BondOnly>(s, c); })
+                               : benchmark::RegisterBenchmark(
+                                     name.c_str(), [c](benchmark::State& s) { batched_path<T, F, BondOnly>(s, c); });
     b->Arg(1000)->Arg(1000000)->Unit(benchmark::kNanosecond);
   }
 }
@@ -101,6 +110,8 @@ void register_all() {
   register_case<T, scenes::parallel_minimal>(Case::parallel_intact, "parallel_intact", "minimal");
   register_case<T, bondlaw::full_model>(Case::serial_intact, "serial_intact", "full");
   register_case<T, bondlaw::minimal_bonded>(Case::serial_intact, "serial_intact", "minimal");
+  register_case<T, bondlaw::full_model, true>(Case::parallel_intact, "parallel_intact", "full");
+  register_case<T, bondlaw::full_model, true>(Case::serial_intact, "serial_intact", "full");
 }
 
 const bool registered = [] {

@@ -71,8 +71,9 @@ struct Scene {
 };
 
 
-// Steps every contact of the scene once through the scalar path; returns breakages.
-template <class T, Features F>
+// Steps every contact of the scene once through the scalar path (BondOnly:
+// the bond's share, step_bond_in_place); returns breakages.
+template <class T, Features F, bool BondOnly = false>
 std::size_t scalar_sweep(Scene<T, F>& scene, std::vector<bondlaw::ContactLoads<T>>& loads, bool reverse) {
   const auto& pool = reverse ? scene.backward : scene.forward;
   const std::size_t n = scene.states.size();
@@ -80,7 +81,11 @@ std::size_t scalar_sweep(Scene<T, F>& scene, std::vector<bondlaw::ContactLoads<T
   if constexpr (F.bonds) {
     if (!scene.bonds.empty()) {
       for (std::size_t i = 0; i < n; ++i) {
-        breaks += scene.law.step_in_place(scene.states[i], scene.bonds[i], pool[i % pool_size], loads[i]).occurred();
+        const auto& k = pool[i % pool_size];
+        if constexpr (BondOnly)
+          breaks += scene.law.step_bond_in_place(scene.states[i], scene.bonds[i], k, loads[i]).occurred();
+        else
+          breaks += scene.law.step_in_place(scene.states[i], scene.bonds[i], k, loads[i]).occurred();
       }
       return breaks;
     }

@@ -1,5 +1,6 @@
 // The batched SoA path gives the scalar step's results (a few ulps) on a
-// mixture of unbonded, parallel and serial contacts, some of them breaking.
+// mixture of unbonded, parallel and serial contacts, some of them breaking:
+// step_batch those of step(), step_batch_bonds those of step_bond().
 #include <doctest/doctest.h>
 
 #include <bondlaw/bondlaw.hpp>
@@ -27,7 +28,9 @@ T close_enough(const Vec3<T>& a, const Vec3<T>& b, T scale) {
   return bondlaw::norm(a - b) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * scale;
 }
 
-template <class T, bondlaw::Features F>
+// BondOnly: step_batch_bonds against step_bond, with an unbonded history
+// that neither may touch.
+template <class T, bondlaw::Features F, bool BondOnly = false>
 void compare_paths() {
   using Law = bondlaw::ContactLaw<T, F>;
   const Law law;
@@ -55,6 +58,7 @@ void compare_paths() {
       }
     }
     (void)kind;
+    if (BondOnly) states[i].shear_force = {T(1e-3 * u(rng)), T(-2e-3), T(0)};
     arrays.set_state(i, states[i]);
   }
   bondlaw::KinematicsArrays<T> kin(n);
@@ -79,7 +83,8 @@ void compare_paths() {
       k.dt = kin.dt;
       kin.set(i, k);
       typename Law::Result r;
-      if constexpr (F.bonds) r = law.step(states[i], bonds[i], k);
+      if constexpr (BondOnly) r = law.step_bond(states[i], bonds[i], k);
+      else if constexpr (F.bonds) r = law.step(states[i], bonds[i], k);
       else r = law.step(states[i], k);
       states[i] = r.state;
       scalar_breaks += r.event.occurred();
@@ -87,8 +92,12 @@ void compare_paths() {
       if (step == 299 || i % 97 == 0) loads.set(i, r.loads);
     }
     bondlaw::LoadArrays<T> batch_loads(n);
-    flagged += bondlaw::step_batch(law, arrays.view(), kin.view(), batch_loads.view(), flags.data(),
-                                   [&](std::size_t, const auto& e) { batch_breaks += e.occurred(); });
+    const auto count_breaks = [&](std::size_t, const auto& e) { batch_breaks += e.occurred(); };
+    if constexpr (BondOnly)
+      flagged += bondlaw::step_batch_bonds(law, arrays.view(), kin.view(), batch_loads.view(), flags.data(),
+                                           count_breaks);
+    else
+      flagged += bondlaw::step_batch(law, arrays.view(), kin.view(), batch_loads.view(), flags.data(), count_breaks);
     for (std::size_t i = 0; i < n; i += (step == 299 ? 1 : 97)) {
       const auto a = batch_loads.get(i), b = loads.get(i);
       const T scale = bondlaw::norm(b.force) + T(1e-30);
@@ -121,4 +130,9 @@ TEST_CASE_TEMPLATE("batched path equals the scalar step, full model", T, float, 
 TEST_CASE_TEMPLATE("batched path equals the scalar step, minimal bonded and unbonded-only models", T, float, double) {
   compare_paths<T, bondlaw::minimal_bonded>();
   compare_paths<T, bondlaw::unbonded_only>();
+}
+
+TEST_CASE_TEMPLATE("bond-only batched path equals step_bond, full and minimal bonded models", T, float, double) {
+  compare_paths<T, bondlaw::full_model, true>();
+  compare_paths<T, bondlaw::minimal_bonded, true>();
 }

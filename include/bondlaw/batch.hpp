@@ -378,6 +378,17 @@ template <class T, Features F, class Shrink, class OnBreakage = NoBreakageHandle
 std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
                        const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage = OnBreakage{}) noexcept;
 
+// The bond's share only, contact by contact what ContactLaw::step_bond gives,
+// for a host whose own contact model supplies the unbonded contact (LAMMPS
+// pair granular, say). Pass 1 neither reads nor writes the unbonded
+// components of the state; pass 2 copies whole states, so their arrays must
+// exist all the same. Same flags, passes and breakage calls as step_batch.
+template <class T, Features F, class Shrink, class OnBreakage = NoBreakageHandler>
+  requires(F.bonds)
+std::size_t step_batch_bonds(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+                             const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
+                             OnBreakage&& on_breakage = OnBreakage{}) noexcept;
+
 }  // namespace bondlaw
 
 #include "batch_kernel.hpp"

@@ -65,8 +65,9 @@ BONDLAW_INLINE Vec3<T> limit_magnitude_select(const Vec3<T>& v, T limit) noexcep
 // Pass 1, a function of its own so that its vectorization does not depend on
 // where step_batch is called from. Every array is a __restrict parameter: the
 // loop then needs no alias checks between its ~45 arrays (GCC honours
-// restrict on locals too; Clang only on parameters).
-template <class T, Features F, class Shrink>
+// restrict on locals too; Clang only on parameters). WithUnbonded false: the
+// bond's share only (step_bond), the unbonded arrays are not touched.
+template <bool WithUnbonded, class T, Features F, class Shrink>
 BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
     const ContactLaw<T, F, Shrink>& law, const std::size_t n, const T dt,
     [[maybe_unused]] T* __restrict c_shear_force0,
@@ -120,9 +121,9 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
     [[maybe_unused]] std::uint8_t* __restrict flag) noexcept {
   // Parameters by value: a load through a reference inside the loop could
   // alias the stores, which stops the vectorizer.
-  const auto p = law.particle().values();
+  [[maybe_unused]] const auto p = law.particle().values();
   const FailureFit<T>& fit = law.fit();
-  const Shrink shrink = law.contact_shrink();
+  [[maybe_unused]] const Shrink shrink = law.contact_shrink();
   [[maybe_unused]] const T* bound_s = fit.inverse_squared_lower_bounds(0);
   [[maybe_unused]] const T* bound_r = fit.inverse_squared_lower_bounds(1);
   [[maybe_unused]] const T* bound_t = fit.inverse_squared_lower_bounds(2);
@@ -167,18 +168,13 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         }
       };
 
-      const Vec3<T> Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
-      const Vec3<T> Fs_turned = turn(Fs_old);
       const Vec3<T> shear_increment = (vc - nrm * dot(vc, nrm)) * dt;
       const T twist_rate = dot(w, nrm);
       [[maybe_unused]] const Vec3<T> roll_increment = (w - nrm * twist_rate) * dt;
       [[maybe_unused]] const T twist_increment = twist_rate * dt;
-      const T R = harmonic_mean_radius(k_radius1[i], k_radius2[i]);
-      const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
 
       // Every load is unconditional: a load under a condition blocks if-conversion.
       bool bonded = false, serial = false, parallel = false;
-      T un0 = T(0);
       [[maybe_unused]] T reference = T(0);
       if constexpr (F.bonds) {
         const Lane st = lane_state[i - start];
@@ -186,42 +182,49 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         serial = st == static_cast<Lane>(BondState::serial);
         parallel = st == static_cast<Lane>(BondState::parallel);
         reference = c_reference_overlap[i];
-        un0 = bonded ? T(0) : reference;
       }
 
-      // Unbonded contact (Table 1).
-      const T Fn_p = std::max(T(0), Kn_p * (un - un0));
-      const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-      const Vec3<T> Fs_p =
-          detail::limit_magnitude_select(Fs_turned + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-      Vec3<T> force = nrm * Fn_p + Fs_p;
-      Vec3<T> moment{};
-      T normal_force = Fn_p;
-      [[maybe_unused]] Vec3<T> Mr_p{}, Mr_old{};
+      // Unbonded contact (Table 1). Without it the loads start from zero, as
+      // in the scalar step: a parallel bond's loads are then 0 + its own.
+      Vec3<T> force{}, moment{};
+      T normal_force = T(0);
+      [[maybe_unused]] Vec3<T> Fs_old{}, Fs_p{}, Mr_p{}, Mr_old{};
       [[maybe_unused]] T Mt_p{}, Mt_old{}, slip_old{}, slip_new{};
-      if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
-      if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
-      if constexpr (F.modification2) slip_old = c_slip[i];
-      if constexpr (F.rolling || F.twisting) {
-        T Rc = contact_radius(p.contact_size_factor, R);
-        if constexpr (F.modification2) {
-          const T Rc0 = c_initial_contact_radius[i];
-          const bool wearing = Rc0 > T(0);
-          const T slid = slip_old + norm(shear_increment);
-          slip_new = wearing ? slid : slip_old;
-          // By value: std::max returns a reference (see select).
-          const T worn = std::max(Rc, shrink(Rc0, Rc, slip_new));
-          Rc = wearing ? worn : Rc;
-        }
-        if constexpr (F.rolling) {
-          Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
-                                                rolling_limit(p.crushing_factor, Fn_p, Rc));
-          moment = Mr_p;
-        }
-        if constexpr (F.twisting) {
-          Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
-                                     twisting_limit(p.friction, Fn_p, Rc));
-          moment += nrm * Mt_p;
+      if constexpr (WithUnbonded) {
+        const T R = harmonic_mean_radius(k_radius1[i], k_radius2[i]);
+        const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
+        T un0 = T(0);
+        if constexpr (F.bonds) un0 = bonded ? T(0) : reference;
+        Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
+        const T Fn_p = std::max(T(0), Kn_p * (un - un0));
+        const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
+        Fs_p = detail::limit_magnitude_select(turn(Fs_old) + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
+        force = nrm * Fn_p + Fs_p;
+        normal_force = Fn_p;
+        if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
+        if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
+        if constexpr (F.modification2) slip_old = c_slip[i];
+        if constexpr (F.rolling || F.twisting) {
+          T Rc = contact_radius(p.contact_size_factor, R);
+          if constexpr (F.modification2) {
+            const T Rc0 = c_initial_contact_radius[i];
+            const bool wearing = Rc0 > T(0);
+            const T slid = slip_old + norm(shear_increment);
+            slip_new = wearing ? slid : slip_old;
+            // By value: std::max returns a reference (see select).
+            const T worn = std::max(Rc, shrink(Rc0, Rc, slip_new));
+            Rc = wearing ? worn : Rc;
+          }
+          if constexpr (F.rolling) {
+            Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+                                                  rolling_limit(p.crushing_factor, Fn_p, Rc));
+            moment = Mr_p;
+          }
+          if constexpr (F.twisting) {
+            Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                       twisting_limit(p.friction, Fn_p, Rc));
+            moment += nrm * Mt_p;
+          }
         }
       }
 
@@ -273,11 +276,13 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
 
       // Unbonded histories advance unless the contact is a serial bond (locked)
       // or waits for pass 2.
-      const bool advance_unbonded = !serial & !must_check;
-      detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
-      if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
-      if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
-      if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
+      if constexpr (WithUnbonded) {
+        const bool advance_unbonded = !serial & !must_check;
+        detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
+        if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
+        if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
+        if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
+      }
       detail::store3(o_force0, o_force1, o_force2, i, force);
       detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
       o_normal_force[i] = normal_force;
@@ -288,10 +293,10 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
   }
 }
 
-template <class T, Features F, class Shrink>
+template <bool WithUnbonded, class T, Features F, class Shrink>
 BONDLAW_INLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
                                      const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags) noexcept {
-  step_batch_pass1_arrays(
+  step_batch_pass1_arrays<WithUnbonded>(
       law, c.size, k.dt,
       c.shear_force[0],
       c.shear_force[1],
@@ -344,28 +349,42 @@ BONDLAW_INLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const 
       flags);
 }
 
+// Both passes: pass 1 over all contacts, then the scalar step (step, or
+// step_bond without the unbonded contact) on those pass 1 flagged.
+template <bool WithUnbonded, class T, Features F, class Shrink, class OnBreakage>
+std::size_t step_batch_passes(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+                              const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
+                              OnBreakage& on_breakage) noexcept {
+  step_batch_pass1<WithUnbonded>(law, c, k, out, flags);
+  std::size_t flagged = 0;
+  if constexpr (F.bonds) {
+    for (std::size_t i = 0; i < c.size; ++i) {
+      if (!flags[i]) continue;
+      ++flagged;
+      const ContactState<T, F> before = c.state(i);
+      const auto r = WithUnbonded ? law.step(before, c.bond(i), k.get(i)) : law.step_bond(before, c.bond(i), k.get(i));
+      c.set_state(i, r.state);
+      out.set(i, r.loads);
+      if (r.event.occurred()) on_breakage(i, r.event);
+    }
+  }
+  return flagged;
+}
+
 }  // namespace detail
 
 template <class T, Features F, class Shrink, class OnBreakage>
 std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c, const KinematicsView<T>& k,
                        const LoadsView<T>& out, std::uint8_t* flags, OnBreakage&& on_breakage) noexcept {
-  const std::size_t n = c.size;
-  detail::step_batch_pass1(law, c, k, out, flags);
-  const std::uint8_t* flag = flags;
-
-  // Pass 2: the scalar step, with the exact failure check, for the flagged contacts.
-  std::size_t flagged = 0;
-  if constexpr (F.bonds) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!flag[i]) continue;
-      ++flagged;
-      const auto r = law.step(c.state(i), c.bond(i), k.get(i));
-      c.set_state(i, r.state);
-      out.set(i, r.loads);
-      if (r.event.occurred()) on_breakage(i, r.event);
-    }
+  return detail::step_batch_passes<true>(law, c, k, out, flags, on_breakage);
 }
-return flagged;
+
+template <class T, Features F, class Shrink, class OnBreakage>
+  requires(F.bonds)
+std::size_t step_batch_bonds(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+                             const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
+                             OnBreakage&& on_breakage) noexcept {
+  return detail::step_batch_passes<false>(law, c, k, out, flags, on_breakage);
 }
 
 }  // namespace bondlaw
