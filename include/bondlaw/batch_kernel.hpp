@@ -152,26 +152,18 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
       // contact and kept as locals (GCC will not vectorize the loop with the
       // struct alive across it); vector by vector without bonds.
       const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
-      [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
-      if constexpr (F.bonds) {
-        const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
-        row_x = frame.row_x;
-        row_y = frame.row_y;
-        row_z = frame.row_z;
-      }
-      const auto turn = [&](const Vec3<T>& v) {
+      [[maybe_unused]] detail::FrameTurn<T> frame{};
+      if constexpr (F.bonds) frame = detail::frame_turn(rotation, nrm);
+      // The scalar step's advance, same operations: turn, add the increment, project.
+      const auto advance = [&](const Vec3<T>& v, const Vec3<T>& rate, T scale) {
         if constexpr (F.bonds) {
-          return detail::FrameTurn<T>{row_x, row_y, row_z, nrm}(v);  // the scalar step's turn, same operations
+          return frame(v, rate, scale);
         } else {
           const Vec3<T> half_rotation = rotation * T(0.5);
-          return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm);
+          return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm, rate, scale);
         }
       };
-
-      const Vec3<T> shear_increment = (vc - nrm * dot(vc, nrm)) * dt;
-      const T twist_rate = dot(w, nrm);
-      [[maybe_unused]] const Vec3<T> roll_increment = (w - nrm * twist_rate) * dt;
-      [[maybe_unused]] const T twist_increment = twist_rate * dt;
+      [[maybe_unused]] const T twist_increment = dot(w, nrm) * dt;
 
       // Every load is unconditional: a load under a condition blocks if-conversion.
       bool bonded = false, serial = false, parallel = false;
@@ -186,8 +178,9 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
 
       // Unbonded contact (Table 1). Without it the loads start from zero, as
       // in the scalar step: a parallel bond's loads are then 0 + its own.
-      Vec3<T> force{}, moment{};
-      T normal_force = T(0);
+      // As there, the loads are summed by kind and assembled at the end.
+      T Fn = T(0), Mt = T(0);
+      Vec3<T> Fs{}, Mr{};
       [[maybe_unused]] Vec3<T> Fs_old{}, Fs_p{}, Mr_p{}, Mr_old{};
       [[maybe_unused]] T Mt_p{}, Mt_old{}, slip_old{}, slip_new{};
       if constexpr (WithUnbonded) {
@@ -198,9 +191,9 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         Fs_old = detail::load3(c_shear_force0, c_shear_force1, c_shear_force2, i);
         const T Fn_p = std::max(T(0), Kn_p * (un - un0));
         const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-        Fs_p = detail::limit_magnitude_select(turn(Fs_old) + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-        force = nrm * Fn_p + Fs_p;
-        normal_force = Fn_p;
+        Fs_p = detail::limit_magnitude_select(advance(Fs_old, vc, Ks_p * dt), sliding_limit(p.friction, Fn_p));
+        Fn = Fn_p;
+        Fs = Fs_p;
         if constexpr (F.rolling) Mr_old = detail::load3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i);
         if constexpr (F.twisting) Mt_old = c_twisting_moment[i];
         if constexpr (F.modification2) slip_old = c_slip[i];
@@ -209,21 +202,21 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
           if constexpr (F.modification2) {
             const T Rc0 = c_initial_contact_radius[i];
             const bool wearing = Rc0 > T(0);
-            const T slid = slip_old + norm(shear_increment);
+            const T slid = slip_old + norm(detail::tangential_increment(vc, nrm, dt));
             slip_new = wearing ? slid : slip_old;
             // By value: std::max returns a reference (see select).
             const T worn = std::max(Rc, shrink(Rc0, Rc, slip_new));
             Rc = wearing ? worn : Rc;
           }
           if constexpr (F.rolling) {
-            Mr_p = detail::limit_magnitude_select(turn(Mr_old) + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
+            Mr_p = detail::limit_magnitude_select(advance(Mr_old, w, particle_rolling_stiffness(Kn_p, Rc) * dt),
                                                   rolling_limit(p.crushing_factor, Fn_p, Rc));
-            moment = Mr_p;
+            Mr = Mr_p;
           }
           if constexpr (F.twisting) {
             Mt_p = detail::limit_value(Mt_old + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
                                        twisting_limit(p.friction, Fn_p, Rc));
-            moment += nrm * Mt_p;
+            Mt = Mt_p;
           }
         }
       }
@@ -233,21 +226,18 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         // Bond springs: Table 2 (parallel) or the series springs (serial), same form.
         const T Fn_b = c_normal_stiffness[i] * (un - reference);
         const Vec3<T> Fsb_old = detail::load3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i);
-        const Vec3<T> Fsb = turn(Fsb_old) + shear_increment * c_shear_stiffness[i];
-        Vec3<T> bond_moment{};
+        const Vec3<T> Fsb = advance(Fsb_old, vc, c_shear_stiffness[i] * dt);
         T Mr2 = T(0), Mt2 = T(0);
         [[maybe_unused]] Vec3<T> Mrb{}, Mrb_old{};
         [[maybe_unused]] T Mtb{}, Mtb_old{};
         if constexpr (F.rolling) {
           Mrb_old = detail::load3(c_bond_rolling_moment0, c_bond_rolling_moment1, c_bond_rolling_moment2, i);
-          Mrb = turn(Mrb_old) + roll_increment * c_rolling_stiffness[i];
-          bond_moment = Mrb;
+          Mrb = advance(Mrb_old, w, c_rolling_stiffness[i] * dt);
           Mr2 = squared_norm(Mrb);
         }
         if constexpr (F.twisting) {
           Mtb_old = c_bond_twisting_moment[i];
           Mtb = Mtb_old + twist_increment * c_twisting_stiffness[i];
-          bond_moment += nrm * Mtb;
           Mt2 = Mtb * Mtb;
         }
         // check_failure's fast bound, branch-free; anything it cannot prove goes to pass 2.
@@ -263,10 +253,10 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         const bool breakable = lane_breakable[i - start] != 0;
         must_check = bonded & breakable & !proven;
 
-        const Vec3<T> bond_force = nrm * Fn_b + Fsb;
-        force = detail::select(serial, bond_force, detail::select(parallel, force + bond_force, force));
-        moment = detail::select(serial, bond_moment, detail::select(parallel, moment + bond_moment, moment));
-        normal_force = serial ? Fn_b : (parallel ? normal_force + Fn_b : normal_force);
+        Fn = serial ? Fn_b : (parallel ? Fn + Fn_b : Fn);
+        Fs = detail::select(serial, Fsb, detail::select(parallel, Fs + Fsb, Fs));
+        if constexpr (F.rolling) Mr = detail::select(serial, Mrb, detail::select(parallel, Mr + Mrb, Mr));
+        if constexpr (F.twisting) Mt = serial ? Mtb : (parallel ? Mt + Mtb : Mt);
 
         const bool advance_bond = bonded & !must_check;
         detail::store3(c_bond_shear_force0, c_bond_shear_force1, c_bond_shear_force2, i, detail::select(advance_bond, Fsb, Fsb_old));
@@ -283,9 +273,12 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
         if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
       }
-      detail::store3(o_force0, o_force1, o_force2, i, force);
+      Vec3<T> moment{};
+      if constexpr (F.rolling) moment = Mr;
+      if constexpr (F.twisting) moment = moment + nrm * Mt;
+      detail::store3(o_force0, o_force1, o_force2, i, nrm * Fn + Fs);
       detail::store3(o_moment0, o_moment1, o_moment2, i, moment);
-      o_normal_force[i] = normal_force;
+      o_normal_force[i] = Fn;
       if constexpr (F.bonds) lane_check[i - start] = must_check ? 1 : 0;
     }
     if constexpr (F.bonds)  // without bonds nothing is ever flagged: flags stay untouched

@@ -98,19 +98,34 @@ struct ContactStiffness {
 
 namespace detail {
 
-// Rotates stored tangent-plane vectors with the contact frame: the Cayley
-// rotation by the frame's rotation vector theta (exactly orthogonal, angle
-// within |theta|^3/12 of |theta|), then the projection onto the new tangent
-// plane. The matrix R = I + g (H + H^2), H = [h]x, h = theta/2,
-// g = 2 / (1 + |h|^2), is built once per step and shared by all stored
-// vectors. A vector lying along the new normal is projected to ~0: no NaN.
+// dst = v, component by component: GCC copies a whole [[no_unique_address]]
+// member through the stack instead.
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE void store(Vec3<T>& dst, const Vec3<T>& v) noexcept {
+  dst.x = v.x;
+  dst.y = v.y;
+  dst.z = v.z;
+}
+
+// Advances a stored tangent-plane vector by one step: turns it with the
+// contact frame (the Cayley rotation by the frame's rotation vector theta:
+// exactly orthogonal, angle within |theta|^3/12 of |theta|), adds this step's
+// increment `rate * scale` (a relative velocity times K dt) and projects the
+// sum onto the new tangent plane, once: P (R v + rate scale) is the turned
+// vector plus K times the tangential increment, with the increment's own
+// projection saved. R = I + g M, M = H + H^2, H = [h]x, h = theta/2,
+// g = 2 / (1 + |h|^2); M and g are built once per step and shared by all
+// stored vectors, g applied last so that its division is off the path to
+// M v. A vector along the new normal is projected to ~0: no NaN.
 template <class T>
 struct FrameTurn {
-  Vec3<T> row_x, row_y, row_z;  // R by rows
+  Vec3<T> row_x, row_y, row_z;  // M by rows
   Vec3<T> normal;               // the new normal
+  T gain;                       // g
 
-  BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> operator()(const Vec3<T>& v) const noexcept {
-    const Vec3<T> w{dot(row_x, v), dot(row_y, v), dot(row_z, v)};
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> operator()(const Vec3<T>& v, const Vec3<T>& rate,
+                                                        T scale) const noexcept {
+    const Vec3<T> w = v + Vec3<T>{dot(row_x, v), dot(row_y, v), dot(row_z, v)} * gain + rate * scale;
     return w - normal * dot(w, normal);
   }
 };
@@ -119,17 +134,17 @@ template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE FrameTurn<T> frame_turn(const Vec3<T>& frame_rotation, const Vec3<T>& normal) noexcept {
   const Vec3<T> h = frame_rotation * T(0.5);
   const T g = T(2) / (T(1) + squared_norm(h));
-  const Vec3<T> gh = h * g;
-  const T gxy = gh.x * h.y, gxz = gh.x * h.z, gyz = gh.y * h.z;
-  const T gxx = gh.x * h.x, gyy = gh.y * h.y, gzz = gh.z * h.z;
-  return {{T(1) - (gyy + gzz), gxy - gh.z, gxz + gh.y},
-          {gxy + gh.z, T(1) - (gxx + gzz), gyz - gh.x},
-          {gxz - gh.y, gyz + gh.x, T(1) - (gxx + gyy)},
-          normal};
+  const T hxy = h.x * h.y, hxz = h.x * h.z, hyz = h.y * h.z;
+  const T hxx = h.x * h.x, hyy = h.y * h.y, hzz = h.z * h.z;
+  return {{-(hyy + hzz), hxy - h.z, hxz + h.y},
+          {hxy + h.z, -(hxx + hzz), hyz - h.x},
+          {hxz - h.y, hyz + h.x, -(hxx + hyy)},
+          normal,
+          g};
 }
 
-// The same rotation vector by vector, without the matrix: cheaper where
-// only the two unbonded vectors turn (no bonds in the feature set).
+// The same step vector by vector, without the matrix: cheaper where only
+// the two unbonded vectors turn (no bonds in the feature set).
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE T frame_gain(const Vec3<T>& half_rotation) noexcept {
   return T(2) / (T(1) + squared_norm(half_rotation));
@@ -137,10 +152,18 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE T frame_gain(const Vec3<T>& half_rotation) no
 
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> turn_with_frame(Vec3<T> v, const Vec3<T>& half_rotation, T gain,
-                                                           const Vec3<T>& normal) noexcept {
+                                                           const Vec3<T>& normal, const Vec3<T>& rate,
+                                                           T scale) noexcept {
   const Vec3<T> hv = cross(half_rotation, v);
-  v += (hv + cross(half_rotation, hv)) * gain;
+  v += (hv + cross(half_rotation, hv)) * gain + rate * scale;
   return v - normal * dot(v, normal);
+}
+
+// The tangential part of a rate times dt: what Modification 2's slip adds.
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> tangential_increment(const Vec3<T>& rate, const Vec3<T>& normal,
+                                                                T dt) noexcept {
+  return (rate - normal * dot(rate, normal)) * dt;
 }
 
 // Scales v back onto |v| <= limit (limit >= 0): the slider and the roller.
@@ -337,56 +360,61 @@ class ContactLaw {
                                                      const ContactKinematics<T>& kinematics,
                                                      ContactLoads<T>& loads_out) const noexcept;
 
-  // The loads of the bond springs (Table 2, or the series springs) after this step's increments.
+  // The loads of the bond springs (Table 2, or the series springs) after this
+  // step's increments; the springs themselves are in the state.
   struct BondLoads {
     T normal_force;          // Fn,b, compression positive
-    Vec3<T> moment;          // Mr,b + Mt,b n
     Vec3<T> rolling_moment;  // Mr,b
     T twisting_moment;       // Mt,b
     T Mr2, Mt2;              // |Mr,b|^2, Mt,b^2 for Eq. 13
   };
 
-  BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads advance_bond_springs(State& s, const Bond& bond, T overlap,
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads advance_bond_springs(State& s, const Bond& bond,
+                                                                    const ContactKinematics<T>& k,
                                                                     const detail::FrameTurn<T>& turn,
-                                                                    const Vec3<T>& n, const Vec3<T>& shear_increment,
-                                                                    [[maybe_unused]] const Vec3<T>& roll_increment,
                                                                     [[maybe_unused]] T twist_increment) const noexcept {
-    BondLoads b{bond.normal_stiffness * (overlap - s.reference_overlap), {}, {}, T(0), T(0), T(0)};
-    s.bond_shear_force = turn(s.bond_shear_force) + shear_increment * bond.shear_stiffness;
+    // New values go to locals, are stored once (component by component) and
+    // used from the locals; the loads are built once at the end. GCC
+    // otherwise keeps copies of these vectors on the stack and reads them back.
+    s.bond_shear_force = turn(s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt);
+    Vec3<T> rolling{};
+    T twisting = T(0), Mr2 = T(0), Mt2 = T(0);
     if constexpr (F.rolling) {
-      s.bond_rolling_moment = turn(s.bond_rolling_moment) + roll_increment * bond.rolling_stiffness;
-      b.moment = s.bond_rolling_moment;
-      b.rolling_moment = s.bond_rolling_moment;
-      b.Mr2 = squared_norm(s.bond_rolling_moment);
+      rolling = turn(s.bond_rolling_moment, k.relative_angular_velocity, bond.rolling_stiffness * k.dt);
+      detail::store(s.bond_rolling_moment, rolling);
+      Mr2 = squared_norm(rolling);
     }
     if constexpr (F.twisting) {
-      s.bond_twisting_moment += twist_increment * bond.twisting_stiffness;
-      b.moment += n * s.bond_twisting_moment;
-      b.twisting_moment = s.bond_twisting_moment;
-      b.Mt2 = s.bond_twisting_moment * s.bond_twisting_moment;
+      twisting = s.bond_twisting_moment + twist_increment * bond.twisting_stiffness;
+      s.bond_twisting_moment = twisting;
+      Mt2 = twisting * twisting;
     }
-    return b;
+    return {bond.normal_stiffness * (k.overlap - s.reference_overlap), rolling, twisting, Mr2, Mt2};
   }
 
-  // The breakage event (with the exact Eq. 13 terms when diagnostics are on).
+  // The breakage event (with the exact Eq. 13 terms when diagnostics are on),
+  // from the bond springs in `s` as this step left them. The state comes by
+  // reference (it is in memory anyway), so the hot path builds nothing for
+  // this cold call.
   BONDLAW_HOST_DEVICE BONDLAW_COLD Event breakage_event([[maybe_unused]] const Bond& bond, BondType type,
-                                                      FailureDiagnostics<T> f, [[maybe_unused]] BondLoads b,
-                                                      [[maybe_unused]] Vec3<T> bond_shear_force) const noexcept {
+                                                      FailureDiagnostics<T> f, [[maybe_unused]] T normal_force,
+                                                      [[maybe_unused]] const State& s) const noexcept {
     Event e;
     e.mode = f.mode;
     e.type = type;
     e.fn = f.fn;
     if constexpr (F.diagnostics) {
-      const FailureDiagnostics<T> d =
-          evaluate_failure(fit_, bond.strength, b.normal_force, squared_norm(bond_shear_force), b.Mr2, b.Mt2);
       auto& out = e.diagnostics;
+      out.normal_force = normal_force;
+      out.shear_force = s.bond_shear_force;
+      if constexpr (F.rolling) out.rolling_moment = s.bond_rolling_moment;
+      if constexpr (F.twisting) out.twisting_moment = s.bond_twisting_moment;
+      const FailureDiagnostics<T> d =
+          evaluate_failure(fit_, bond.strength, normal_force, squared_norm(out.shear_force),
+                           squared_norm(out.rolling_moment), out.twisting_moment * out.twisting_moment);
       out.fs2 = d.fs2;
       out.fr2 = d.fr2;
       out.ft2 = d.ft2;
-      out.normal_force = b.normal_force;
-      out.shear_force = bond_shear_force;
-      if constexpr (F.rolling) out.rolling_moment = b.rolling_moment;
-      if constexpr (F.twisting) out.twisting_moment = b.twisting_moment;
     }
     return e;
   }
@@ -431,45 +459,63 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   [[maybe_unused]] BondState bond_state = BondState::none;
   if constexpr (F.bonds && WithBond) bond_state = s.bond;
 
-  // Objectivity: stored vectors turn with the contact frame. Only those in
-  // use: the bond's are zero without a bond, the unbonded ones zero while a
-  // serial bond holds (turning a zero vector gives exactly zero). With bonds
-  // up to four vectors turn, by one matrix, each just before it is used
-  // (fewer values live at once); without, the two unbonded ones are cheaper
-  // turned one by one.
+  // Objectivity: stored vectors turn with the contact frame, then take this
+  // step's increment (Tables 1 and 2: u_s dt, w_r dt, w_t dt), the sum
+  // projected onto the new tangent plane. Only the vectors in use turn: the
+  // bond's are zero without a bond, the unbonded ones zero while a serial
+  // bond holds (turning a zero vector gives exactly zero). With bonds up to
+  // four vectors turn, by one matrix, each just before it is used (fewer
+  // values live at once); without, the two unbonded ones are cheaper turned
+  // one by one.
   [[maybe_unused]] detail::FrameTurn<T> turn{};
+  [[maybe_unused]] Vec3<T> half_rotation{};
+  [[maybe_unused]] T gain{};
   if constexpr (F.bonds) {
     turn = detail::frame_turn(k.frame_rotation, n);
   } else {
-    const Vec3<T> half_rotation = k.frame_rotation * T(0.5);
-    const T gain = detail::frame_gain(half_rotation);
-    const auto turn_vector = [&](const Vec3<T>& v) { return detail::turn_with_frame(v, half_rotation, gain, n); };
-    s.shear_force = turn_vector(s.shear_force);
-    if constexpr (F.rolling) s.rolling_moment = turn_vector(s.rolling_moment);
+    half_rotation = k.frame_rotation * T(0.5);
+    gain = detail::frame_gain(half_rotation);
   }
-
-  // Increments of this step (Tables 1 and 2: u_s dt, w_r dt, w_t dt).
-  const Vec3<T> shear_increment = (k.contact_velocity - n * dot(k.contact_velocity, n)) * k.dt;
-  const T twist_rate = dot(k.relative_angular_velocity, n);
-  [[maybe_unused]] const Vec3<T> roll_increment = (k.relative_angular_velocity - n * twist_rate) * k.dt;
-  [[maybe_unused]] const T twist_increment = twist_rate * k.dt;
+  const auto advance = [&](const Vec3<T>& v, const Vec3<T>& rate, T scale) {
+    if constexpr (F.bonds)
+      return turn(v, rate, scale);
+    else
+      return detail::turn_with_frame(v, half_rotation, gain, n, rate, scale);
+  };
+  const Vec3<T>& shear_rate = k.contact_velocity;             // its normal part is projected away
+  const Vec3<T>& rolling_rate = k.relative_angular_velocity;  // likewise
+  [[maybe_unused]] const T twist_increment = dot(k.relative_angular_velocity, n) * k.dt;
 
   [[maybe_unused]] const T R = harmonic_mean_radius(k.radius1, k.radius2);
   [[maybe_unused]] const T Kn_p = particle_normal_stiffness(p.youngs_modulus, R);
+
+  // The loads, summed over the springs in use (normal force, shear force,
+  // rolling and twisting moments) and assembled once: F = Fn n + Fs,
+  // M = Mr + Mt n.
+  T Fn = T(0), Mt = T(0);
+  Vec3<T> Fs{}, Mr{};
+  const auto assemble = [&] {
+    ContactLoads<T> l{n * Fn + Fs, {}, Fn};
+    if constexpr (F.rolling) l.moment = Mr;
+    if constexpr (F.twisting) l.moment = l.moment + n * Mt;
+    return l;
+  };
 
   // Serial bond, intact: one set of series springs, locked (no slider,
   // roller or twister), tension transmitted.
   if constexpr (F.serial && WithBond) {
     if (bond_state == BondState::serial) {
-      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, turn, n, shear_increment, roll_increment,
-                                               twist_increment);
-      const T Fn = b.normal_force;
-      loads = {n * Fn + s.bond_shear_force, b.moment, Fn};
+      const BondLoads b = advance_bond_springs(s, *bond, k, turn, twist_increment);
+      Fn = b.normal_force;
+      Fs = s.bond_shear_force;
+      Mr = b.rolling_moment;
+      Mt = b.twisting_moment;
+      loads = assemble();
       if (bond->breakable) {
         const FailureDiagnostics<T> f =
             check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
         if (!f.intact()) {
-          event = breakage_event(*bond, BondType::serial, f, b, s.bond_shear_force);
+          event = breakage_event(*bond, BondType::serial, f, Fn, s);
           SerialBondHistory history{s.reference_overlap, s.bond_shear_force, {}, T(0)};
           if constexpr (F.rolling) history.rolling_moment = s.bond_rolling_moment;
           if constexpr (F.twisting) history.twisting_moment = s.bond_twisting_moment;
@@ -489,28 +535,28 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-    if constexpr (F.bonds) s.shear_force = turn(s.shear_force);
-    s.shear_force = detail::limit_magnitude(s.shear_force + shear_increment * Ks_p, sliding_limit(p.friction, Fn_p));
-    loads.force = n * Fn_p + s.shear_force;
-    loads.normal_force = Fn_p;
+    s.shear_force = detail::limit_magnitude(advance(s.shear_force, shear_rate, Ks_p * k.dt),
+                                            sliding_limit(p.friction, Fn_p));
+    Fn = Fn_p;
+    Fs = s.shear_force;
     if constexpr (F.rolling || F.twisting) {
       T Rc = contact_radius(p.contact_size_factor, R);
       if constexpr (F.modification2) {
         if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
-          s.slip += norm(shear_increment);
+          s.slip += norm(detail::tangential_increment(shear_rate, n, k.dt));
           Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
         }
       }
       if constexpr (F.rolling) {
-        if constexpr (F.bonds) s.rolling_moment = turn(s.rolling_moment);
-        s.rolling_moment = detail::limit_magnitude(s.rolling_moment + roll_increment * particle_rolling_stiffness(Kn_p, Rc),
-                                                   rolling_limit(p.crushing_factor, Fn_p, Rc));
-        loads.moment = s.rolling_moment;
+        s.rolling_moment = detail::limit_magnitude(
+            advance(s.rolling_moment, rolling_rate, particle_rolling_stiffness(Kn_p, Rc) * k.dt),
+            rolling_limit(p.crushing_factor, Fn_p, Rc));
+        Mr = s.rolling_moment;
       }
       if constexpr (F.twisting) {
         s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
                                                 twisting_limit(p.friction, Fn_p, Rc));
-        loads.moment += n * s.twisting_moment;
+        Mt = s.twisting_moment;
       }
     }
   }
@@ -518,17 +564,17 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // Parallel bond, intact: Table 2 springs beside the unbonded contact.
   if constexpr (F.bonds && WithBond) {
     if (bond_state == BondState::parallel) {
-      const BondLoads b = advance_bond_springs(s, *bond, k.overlap, turn, n, shear_increment, roll_increment,
-                                               twist_increment);
+      const BondLoads b = advance_bond_springs(s, *bond, k, turn, twist_increment);
       FailureDiagnostics<T> f;
       if (bond->breakable)
         f = check_failure(fit_, bond->strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
       if (f.intact()) {
-        loads.force += n * b.normal_force + s.bond_shear_force;
-        loads.moment += b.moment;
-        loads.normal_force += b.normal_force;
+        Fn += b.normal_force;
+        Fs += s.bond_shear_force;
+        Mr += b.rolling_moment;
+        Mt += b.twisting_moment;
       } else {  // breakage removes the bond loads at once; the physical contact goes on
-        event = breakage_event(*bond, BondType::parallel, f, b, s.bond_shear_force);
+        event = breakage_event(*bond, BondType::parallel, f, b.normal_force, s);
         s.bond = BondState::none;
         s.reference_overlap = T(0);  // a parallel bond uses no Modification 1
         s.bond_shear_force = {};
@@ -541,7 +587,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       }
     }
   }
-  loads_out = loads;
+  loads_out = assemble();
   return event;
 }
 
