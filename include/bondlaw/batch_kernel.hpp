@@ -152,12 +152,19 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
       // contact and kept as locals (GCC will not vectorize the loop with the
       // struct alive across it); vector by vector without bonds.
       const Vec3<T> rotation = detail::load3(k_frame_rotation0, k_frame_rotation1, k_frame_rotation2, i);
-      [[maybe_unused]] detail::FrameTurn<T> frame{};
-      if constexpr (F.bonds) frame = detail::frame_turn(rotation, nrm);
+      [[maybe_unused]] Vec3<T> row_x{}, row_y{}, row_z{};
+      [[maybe_unused]] T gain{};
+      if constexpr (F.bonds) {
+        const detail::FrameTurn<T> frame = detail::frame_turn(rotation, nrm);
+        row_x = frame.row_x;
+        row_y = frame.row_y;
+        row_z = frame.row_z;
+        gain = frame.gain;
+      }
       // The scalar step's advance, same operations: turn, add the increment, project.
       const auto advance = [&](const Vec3<T>& v, const Vec3<T>& rate, T scale) {
         if constexpr (F.bonds) {
-          return frame(v, rate, scale);
+          return detail::FrameTurn<T>{row_x, row_y, row_z, nrm, gain}(v, rate, scale);
         } else {
           const Vec3<T> half_rotation = rotation * T(0.5);
           return detail::turn_with_frame(v, half_rotation, detail::frame_gain(half_rotation), nrm, rate, scale);

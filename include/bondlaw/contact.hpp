@@ -130,6 +130,49 @@ struct FrameTurn {
   }
 };
 
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__CUDACC__) && !defined(BONDLAW_NO_PAIRED_TURN)
+#define BONDLAW_PAIRED_TURN 1
+template <class T>
+struct PairOf;
+template <>
+struct PairOf<double> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct PairOf<float> {
+  typedef float type __attribute__((vector_size(8)));
+};
+#endif
+
+// Two vectors advanced at once, lane by lane the same operations as
+// FrameTurn's: on a CPU one 2-wide operation does the work of two scalar ones.
+template <class T>
+struct VectorPair {
+  Vec3<T> first, second;
+};
+
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorPair<T> advance_pair(const FrameTurn<T>& t, const Vec3<T>& a,
+                                                              const Vec3<T>& rate_a, T scale_a, const Vec3<T>& b,
+                                                              const Vec3<T>& rate_b, T scale_b) noexcept {
+#ifdef BONDLAW_PAIRED_TURN
+  using P = typename PairOf<T>::type;
+  const P vx{a.x, b.x}, vy{a.y, b.y}, vz{a.z, b.z};
+  const P rx{rate_a.x, rate_b.x}, ry{rate_a.y, rate_b.y}, rz{rate_a.z, rate_b.z}, scale{scale_a, scale_b};
+  const P mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
+  const P my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
+  const P mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
+  const P wx = vx + mx * t.gain + rx * scale;
+  const P wy = vy + my * t.gain + ry * scale;
+  const P wz = vz + mz * t.gain + rz * scale;
+  const P along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
+  const P ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
+  return {{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}};
+#else
+  return {t(a, rate_a, scale_a), t(b, rate_b, scale_b)};
+#endif
+}
+
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE FrameTurn<T> frame_turn(const Vec3<T>& frame_rotation, const Vec3<T>& normal) noexcept {
   const Vec3<T> h = frame_rotation * T(0.5);
@@ -376,13 +419,18 @@ class ContactLaw {
     // New values go to locals, are stored once (component by component) and
     // used from the locals; the loads are built once at the end. GCC
     // otherwise keeps copies of these vectors on the stack and reads them back.
-    s.bond_shear_force = turn(s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt);
     Vec3<T> rolling{};
     T twisting = T(0), Mr2 = T(0), Mt2 = T(0);
     if constexpr (F.rolling) {
-      rolling = turn(s.bond_rolling_moment, k.relative_angular_velocity, bond.rolling_stiffness * k.dt);
+      const detail::VectorPair<T> both =
+          detail::advance_pair(turn, s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt,
+                               s.bond_rolling_moment, k.relative_angular_velocity, bond.rolling_stiffness * k.dt);
+      detail::store(s.bond_shear_force, both.first);
+      rolling = both.second;
       detail::store(s.bond_rolling_moment, rolling);
       Mr2 = squared_norm(rolling);
+    } else {
+      s.bond_shear_force = turn(s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt);
     }
     if constexpr (F.twisting) {
       twisting = s.bond_twisting_moment + twist_increment * bond.twisting_stiffness;
