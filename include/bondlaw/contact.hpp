@@ -513,8 +513,8 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // bond's are zero without a bond, the unbonded ones zero while a serial
   // bond holds (turning a zero vector gives exactly zero). With bonds up to
   // four vectors turn, by one matrix, each just before it is used (fewer
-  // values live at once); without, the two unbonded ones are cheaper turned
-  // one by one.
+  // values live at once), the bond's two as one 2-wide pair; without, the
+  // two unbonded ones are cheaper turned one by one.
   [[maybe_unused]] detail::FrameTurn<T> turn{};
   [[maybe_unused]] Vec3<T> half_rotation{};
   [[maybe_unused]] T gain{};
