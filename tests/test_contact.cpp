@@ -412,7 +412,8 @@ Vec3<long double> reference_advance(const Vec3<T>& theta, const Vec3<T>& normal,
   return w - n * bondlaw::dot(w, n);
 }
 
-TEST_CASE_TEMPLATE("frame turn: Rodrigues' rotation, increment, projection; the paired advance equals two single ones",
+TEST_CASE_TEMPLATE("frame turn: Rodrigues' rotation, increment, projection; the paired and four-wide advances "
+                   "equal single ones",
                    T, float, double) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -437,6 +438,17 @@ TEST_CASE_TEMPLATE("frame turn: Rodrigues' rotation, increment, projection; the 
                       error(single_b, reference_advance(theta, n, b, rate_b, scale_b), size_b)});
     worst_pair = std::max({worst_pair, error(pair.first, {single_a.x, single_a.y, single_a.z}, size_a),
                            error(pair.second, {single_b.x, single_b.y, single_b.z}, size_b)});
+    // Four at once (the parallel bond's set): lanes 0 and 2 take the first
+    // rate, 1 and 3 the second, each lane its own scale.
+    const Vec3<T> c = random_vector(1e3), d = random_vector(1e-6);
+    const T scale_c = T(3), scale_d = T(1e-9);
+    const auto quad = bondlaw::detail::advance_quad(turn, a, b, c, d, rate_a, rate_b, scale_a, scale_b, scale_c, scale_d);
+    const Vec3<T> singles[4] = {single_a, single_b, turn(c, rate_a, scale_c), turn(d, rate_b, scale_d)};
+    const long double sizes[4] = {size_a, size_b, bondlaw::norm(c) + bondlaw::norm(rate_a) * scale_c,
+                                  bondlaw::norm(d) + bondlaw::norm(rate_b) * scale_d};
+    for (int lane = 0; lane < 4; ++lane)
+      worst_pair = std::max(worst_pair, error(quad.v[lane], {singles[lane].x, singles[lane].y, singles[lane].z},
+                                              sizes[lane]));
     // The result lies in the new tangent plane.
     CHECK(std::abs(bondlaw::dot(single_a, n)) <= T(8) * test::eps<T> * T(size_a));
   }

@@ -253,9 +253,8 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
         const int bin = FailureFit<T>::bin_of(fn_clamped);
         const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
-        T upper = squared_norm(Fsb) * nr2 * bound_s[bin];
-        if constexpr (F.rolling) upper += Mr2 * mr2 * bound_r[bin];
-        if constexpr (F.twisting) upper += Mt2 * mr2 * bound_t[bin];
+        const T upper =
+            detail::envelope_bound(nr2, mr2, squared_norm(Fsb), Mr2, Mt2, bound_s[bin], bound_r[bin], bound_t[bin]);
         const bool proven = (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
         const bool breakable = lane_breakable[i - start] != 0;
         must_check = bonded & breakable & !proven;

@@ -142,6 +142,16 @@ template <>
 struct PairOf<float> {
   typedef float type __attribute__((vector_size(8)));
 };
+template <class T>
+struct QuadOf;
+template <>
+struct QuadOf<double> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct QuadOf<float> {
+  typedef float type __attribute__((vector_size(16)));
+};
 #endif
 
 // Two vectors advanced at once, lane by lane the same operations as
@@ -173,12 +183,43 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorPair<T> advance_pair(const FrameTurn<T>
 #endif
 }
 
+// Four vectors at once (an intact parallel bond: the unbonded shear force
+// and rolling moment, the bond's two), lane by lane FrameTurn's operations.
+template <class T>
+struct VectorQuad {
+  Vec3<T> v[4];
+};
+
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorQuad<T> advance_quad(const FrameTurn<T>& t, const Vec3<T>& v0, const Vec3<T>& v1,
+                                                              const Vec3<T>& v2, const Vec3<T>& v3,
+                                                              const Vec3<T>& rate_even, const Vec3<T>& rate_odd, T scale0,
+                                                              T scale1, T scale2, T scale3) noexcept {
+#ifdef BONDLAW_PAIRED_TURN
+  using Q = typename QuadOf<T>::type;
+  const Q vx{v0.x, v1.x, v2.x, v3.x}, vy{v0.y, v1.y, v2.y, v3.y}, vz{v0.z, v1.z, v2.z, v3.z};
+  const Q rx{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x}, ry{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y},
+      rz{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z}, sc{scale0, scale1, scale2, scale3};
+  const Q mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
+  const Q my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
+  const Q mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
+  const Q wx = vx + mx * t.gain + rx * sc;
+  const Q wy = vy + my * t.gain + ry * sc;
+  const Q wz = vz + mz * t.gain + rz * sc;
+  const Q along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
+  const Q ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
+  return {{{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}, {ox[2], oy[2], oz[2]}, {ox[3], oy[3], oz[3]}}};
+#else
+  return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), t(v2, rate_even, scale2), t(v3, rate_odd, scale3)}};
+#endif
+}
+
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE FrameTurn<T> frame_turn(const Vec3<T>& frame_rotation, const Vec3<T>& normal) noexcept {
   const Vec3<T> h = frame_rotation * T(0.5);
-  const T g = T(2) / (T(1) + squared_norm(h));
   const T hxy = h.x * h.y, hxz = h.x * h.z, hyz = h.y * h.z;
   const T hxx = h.x * h.x, hyy = h.y * h.y, hzz = h.z * h.z;
+  const T g = T(2) / (T(1) + (hxx + hyy + hzz));  // |h|^2 from the squares M needs anyway
   return {{-(hyy + hzz), hxy - h.z, hxz + h.y},
           {hxy + h.z, -(hxx + hzz), hyz - h.x},
           {hxz - h.y, hyz + h.x, -(hxx + hyy)},
@@ -419,18 +460,31 @@ class ContactLaw {
     // New values go to locals, are stored once (component by component) and
     // used from the locals; the loads are built once at the end. GCC
     // otherwise keeps copies of these vectors on the stack and reads them back.
+    if constexpr (F.rolling)
+      return store_bond_springs(
+          s, bond, k,
+          detail::advance_pair(turn, s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt,
+                               s.bond_rolling_moment, k.relative_angular_velocity, bond.rolling_stiffness * k.dt),
+          twist_increment);
+    else
+      return store_bond_springs(
+          s, bond, k, {turn(s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt), {}},
+          twist_increment);
+  }
+
+  // The bond springs' new shear force and rolling moment (turned, with this
+  // step's increment) into the state; the twisting spring; the loads.
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads store_bond_springs(State& s, const Bond& bond,
+                                                                  const ContactKinematics<T>& k,
+                                                                  const detail::VectorPair<T>& turned,
+                                                                  [[maybe_unused]] T twist_increment) const noexcept {
     Vec3<T> rolling{};
     T twisting = T(0), Mr2 = T(0), Mt2 = T(0);
+    detail::store(s.bond_shear_force, turned.first);
     if constexpr (F.rolling) {
-      const detail::VectorPair<T> both =
-          detail::advance_pair(turn, s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt,
-                               s.bond_rolling_moment, k.relative_angular_velocity, bond.rolling_stiffness * k.dt);
-      detail::store(s.bond_shear_force, both.first);
-      rolling = both.second;
+      rolling = turned.second;
       detail::store(s.bond_rolling_moment, rolling);
       Mr2 = squared_norm(rolling);
-    } else {
-      s.bond_shear_force = turn(s.bond_shear_force, k.contact_velocity, bond.shear_stiffness * k.dt);
     }
     if constexpr (F.twisting) {
       twisting = s.bond_twisting_moment + twist_increment * bond.twisting_stiffness;
@@ -577,28 +631,45 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     }
   }
 
+  // With a bond and rolling, the four tangent-plane vectors turn as one
+  // 4-wide set; the bond's two are used only if the bond is an intact
+  // parallel one (a serial bond returned above).
+  constexpr bool turn_four = WithUnbonded && WithBond && F.bonds && F.rolling;
+  [[maybe_unused]] detail::VectorPair<T> bond_turned{};
+
   // Unbonded contact, Table 1 (alone, or beside an intact parallel bond).
   if constexpr (WithUnbonded) {
     T un0 = T(0);
     if constexpr (F.bonds) un0 = bond_state == BondState::none ? s.reference_overlap : T(0);
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
-    s.shear_force = detail::limit_magnitude(advance(s.shear_force, shear_rate, Ks_p * k.dt),
-                                            sliding_limit(p.friction, Fn_p));
+    [[maybe_unused]] T Rc = contact_radius(p.contact_size_factor, R);
+    if constexpr (F.modification2) {
+      if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
+        s.slip += norm(detail::tangential_increment(shear_rate, n, k.dt));
+        Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
+      }
+    }
+    Vec3<T> shear_turned, rolling_turned{};
+    if constexpr (turn_four) {
+      const detail::VectorQuad<T> q = detail::advance_quad(
+          turn, s.shear_force, s.rolling_moment, s.bond_shear_force, s.bond_rolling_moment, shear_rate, rolling_rate,
+          Ks_p * k.dt, particle_rolling_stiffness(Kn_p, Rc) * k.dt, bond->shear_stiffness * k.dt,
+          bond->rolling_stiffness * k.dt);
+      shear_turned = q.v[0];
+      rolling_turned = q.v[1];
+      bond_turned = {q.v[2], q.v[3]};
+    } else {
+      shear_turned = advance(s.shear_force, shear_rate, Ks_p * k.dt);
+      if constexpr (F.rolling)
+        rolling_turned = advance(s.rolling_moment, rolling_rate, particle_rolling_stiffness(Kn_p, Rc) * k.dt);
+    }
+    s.shear_force = detail::limit_magnitude(shear_turned, sliding_limit(p.friction, Fn_p));
     Fn = Fn_p;
     Fs = s.shear_force;
     if constexpr (F.rolling || F.twisting) {
-      T Rc = contact_radius(p.contact_size_factor, R);
-      if constexpr (F.modification2) {
-        if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
-          s.slip += norm(detail::tangential_increment(shear_rate, n, k.dt));
-          Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
-        }
-      }
       if constexpr (F.rolling) {
-        s.rolling_moment = detail::limit_magnitude(
-            advance(s.rolling_moment, rolling_rate, particle_rolling_stiffness(Kn_p, Rc) * k.dt),
-            rolling_limit(p.crushing_factor, Fn_p, Rc));
+        s.rolling_moment = detail::limit_magnitude(rolling_turned, rolling_limit(p.crushing_factor, Fn_p, Rc));
         Mr = s.rolling_moment;
       }
       if constexpr (F.twisting) {
@@ -612,7 +683,11 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // Parallel bond, intact: Table 2 springs beside the unbonded contact.
   if constexpr (F.bonds && WithBond) {
     if (bond_state == BondState::parallel) {
-      const BondLoads b = advance_bond_springs(s, *bond, k, turn, twist_increment);
+      BondLoads b;
+      if constexpr (turn_four)
+        b = store_bond_springs(s, *bond, k, bond_turned, twist_increment);
+      else
+        b = advance_bond_springs(s, *bond, k, turn, twist_increment);
       FailureDiagnostics<T> f;
       if (bond->breakable)
         f = check_failure(fit_, bond->strength, b.normal_force, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);

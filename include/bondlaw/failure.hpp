@@ -64,6 +64,14 @@ BONDLAW_HOST_DEVICE inline T capped_ratio_squared(T load_squared, T inv_range_sq
   if (!(scaled > T(0))) return T(0);  // no load never fails, even where S = 0
   return scaled < cap * denom ? scaled / denom : cap;
 }
+
+// The fast check's sum of squared load ratios over their lower envelope
+// bounds, the moments' range factored out (one multiplication fewer).
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T envelope_bound(T nr2, T mr2, T Fs_squared, T Mr_squared, T Mt_squared,
+                                                    T bound_s, T bound_r, T bound_t) noexcept {
+  return Fs_squared * bound_s * nr2 + (Mr_squared * bound_r + Mt_squared * bound_t) * mr2;
+}
 }  // namespace detail
 
 // Eq. 13, exact: evaluates Eq. 12 for all three directions with one pair of
@@ -109,9 +117,10 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE FailureDiagnostics<T> check_failure(const Fai
     const int bin = FailureFit<T>::bin_of(fn);
     const T nr2 = s.inv_normal_range * s.inv_normal_range;
     const T mr2 = s.inv_moment_range * s.inv_moment_range;
-    const T upper = Fs_squared * nr2 * fit.inverse_squared_lower_bounds(0)[bin] +
-                    Mr_squared * mr2 * fit.inverse_squared_lower_bounds(1)[bin] +
-                    Mt_squared * mr2 * fit.inverse_squared_lower_bounds(2)[bin];
+    const T upper = detail::envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared,
+                                           fit.inverse_squared_lower_bounds(0)[bin],
+                                           fit.inverse_squared_lower_bounds(1)[bin],
+                                           fit.inverse_squared_lower_bounds(2)[bin]);
     if (upper < T(1)) {  // false for NaN from 0 * inf: falls through to the exact check
       FailureDiagnostics<T> out;
       out.fn = fn;
