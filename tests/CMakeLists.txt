@@ -27,6 +27,16 @@ if(BONDLAW_HAVE_MARCH_NATIVE)
   endforeach()
   target_compile_options(test_batch_native PRIVATE -ffp-contract=off)
   target_compile_definitions(test_batch_native_fma PRIVATE BONDLAW_TEST_BATCH_EPS=64)
+  # The contact tests once more for this machine: with AVX the parallel
+  # bond's four vectors turn 4-wide in double too (without it, as a pair and
+  # two single turns), and the frame-turn test holds the 4-wide set to the
+  # single turn.
+  add_executable(test_contact_native test_contact.cpp)
+  target_link_libraries(test_contact_native PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
+                        bondlaw_project_flags)
+  target_include_directories(test_contact_native PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  target_compile_options(test_contact_native PRIVATE -march=native)
+  add_test(NAME contact_native COMMAND test_contact_native)
 endif()
 
 # A consumer project builds against the installed package (find_package).

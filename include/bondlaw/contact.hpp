@@ -132,6 +132,13 @@ struct FrameTurn {
 
 #if (defined(__GNUC__) || defined(__clang__)) && !defined(__CUDACC__) && !defined(BONDLAW_NO_PAIRED_TURN)
 #define BONDLAW_PAIRED_TURN 1
+// The widest vector register the build targets: four lanes of a type wider
+// than it would go through memory (double without AVX: 2.6x slower).
+#if defined(__AVX__)
+#define BONDLAW_VECTOR_BYTES 32
+#else
+#define BONDLAW_VECTOR_BYTES 16
+#endif
 template <class T>
 struct PairOf;
 template <>
@@ -196,19 +203,24 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorQuad<T> advance_quad(const FrameTurn<T>
                                                               const Vec3<T>& rate_even, const Vec3<T>& rate_odd, T scale0,
                                                               T scale1, T scale2, T scale3) noexcept {
 #ifdef BONDLAW_PAIRED_TURN
-  using Q = typename QuadOf<T>::type;
-  const Q vx{v0.x, v1.x, v2.x, v3.x}, vy{v0.y, v1.y, v2.y, v3.y}, vz{v0.z, v1.z, v2.z, v3.z};
-  const Q rx{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x}, ry{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y},
-      rz{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z}, sc{scale0, scale1, scale2, scale3};
-  const Q mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
-  const Q my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
-  const Q mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
-  const Q wx = vx + mx * t.gain + rx * sc;
-  const Q wy = vy + my * t.gain + ry * sc;
-  const Q wz = vz + mz * t.gain + rz * sc;
-  const Q along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
-  const Q ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
-  return {{{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}, {ox[2], oy[2], oz[2]}, {ox[3], oy[3], oz[3]}}};
+  if constexpr (sizeof(T) * 4 > BONDLAW_VECTOR_BYTES) {  // the bond's two as a pair, as advance_bond_springs does
+    const VectorPair<T> bond = advance_pair(t, v2, rate_even, scale2, v3, rate_odd, scale3);
+    return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), bond.first, bond.second}};
+  } else {
+    using Q = typename QuadOf<T>::type;
+    const Q vx{v0.x, v1.x, v2.x, v3.x}, vy{v0.y, v1.y, v2.y, v3.y}, vz{v0.z, v1.z, v2.z, v3.z};
+    const Q rx{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x}, ry{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y},
+        rz{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z}, sc{scale0, scale1, scale2, scale3};
+    const Q mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
+    const Q my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
+    const Q mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
+    const Q wx = vx + mx * t.gain + rx * sc;
+    const Q wy = vy + my * t.gain + ry * sc;
+    const Q wz = vz + mz * t.gain + rz * sc;
+    const Q along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
+    const Q ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
+    return {{{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}, {ox[2], oy[2], oz[2]}, {ox[3], oy[3], oz[3]}}};
+  }
 #else
   return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), t(v2, rate_even, scale2), t(v3, rate_odd, scale3)}};
 #endif
