@@ -469,9 +469,6 @@ class ContactLaw {
                                                                     const ContactKinematics<T>& k,
                                                                     const detail::FrameTurn<T>& turn,
                                                                     [[maybe_unused]] T twist_increment) const noexcept {
-    // New values go to locals, are stored once (component by component) and
-    // used from the locals; the loads are built once at the end. GCC
-    // otherwise keeps copies of these vectors on the stack and reads them back.
     if constexpr (F.rolling)
       return store_bond_springs(
           s, bond, k,
@@ -485,7 +482,9 @@ class ContactLaw {
   }
 
   // The bond springs' new shear force and rolling moment (turned, with this
-  // step's increment) into the state; the twisting spring; the loads.
+  // step's increment) into the state; the twisting spring; the loads. New
+  // values are stored once (component by component) and used from the
+  // locals; GCC otherwise keeps copies of them on the stack and reads them back.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE BondLoads store_bond_springs(State& s, const Bond& bond,
                                                                   const ContactKinematics<T>& k,
                                                                   const detail::VectorPair<T>& turned,
@@ -578,9 +577,9 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   // projected onto the new tangent plane. Only the vectors in use turn: the
   // bond's are zero without a bond, the unbonded ones zero while a serial
   // bond holds (turning a zero vector gives exactly zero). With bonds up to
-  // four vectors turn, by one matrix, each just before it is used (fewer
-  // values live at once), the bond's two as one 2-wide pair; without, the
-  // two unbonded ones are cheaper turned one by one.
+  // four vectors turn, by one matrix: with rolling all four as one 4-wide
+  // set (an intact serial bond: the bond's two as a 2-wide pair); without
+  // bonds the two unbonded ones are cheaper turned one by one.
   [[maybe_unused]] detail::FrameTurn<T> turn{};
   [[maybe_unused]] Vec3<T> half_rotation{};
   [[maybe_unused]] T gain{};
@@ -656,7 +655,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     const T Fn_p = std::max(T(0), Kn_p * (k.overlap - un0));
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
     [[maybe_unused]] T Rc = contact_radius(p.contact_size_factor, R);
-    if constexpr (F.modification2) {
+    if constexpr (F.modification2 && (F.rolling || F.twisting)) {  // Rc matters to the roller and twister only
       if (s.initial_contact_radius > T(0)) {  // Modification 2: wears from Rb down to beta_c R
         s.slip += norm(detail::tangential_increment(shear_rate, n, k.dt));
         Rc = std::max(Rc, shrink_(s.initial_contact_radius, Rc, s.slip));
