@@ -159,6 +159,23 @@ template <>
 struct QuadOf<float> {
   typedef float type __attribute__((vector_size(16)));
 };
+
+// FrameTurn's operations on the lanes of vectors (x, y, z: the components
+// of several stored vectors; rate and scale: each lane's increment), in place.
+template <class P, class T>
+BONDLAW_INLINE void turn_lanes(const FrameTurn<T>& t, P& x, P& y, P& z, const P& rate_x, const P& rate_y,
+                               const P& rate_z, const P& scale) noexcept {
+  const P mx = t.row_x.x * x + t.row_x.y * y + t.row_x.z * z;
+  const P my = t.row_y.x * x + t.row_y.y * y + t.row_y.z * z;
+  const P mz = t.row_z.x * x + t.row_z.y * y + t.row_z.z * z;
+  const P wx = x + mx * t.gain + rate_x * scale;
+  const P wy = y + my * t.gain + rate_y * scale;
+  const P wz = z + mz * t.gain + rate_z * scale;
+  const P along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
+  x = wx - t.normal.x * along;
+  y = wy - t.normal.y * along;
+  z = wz - t.normal.z * along;
+}
 #endif
 
 // Two vectors advanced at once, lane by lane the same operations as
@@ -174,17 +191,9 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorPair<T> advance_pair(const FrameTurn<T>
                                                               const Vec3<T>& rate_b, T scale_b) noexcept {
 #ifdef BONDLAW_PAIRED_TURN
   using P = typename PairOf<T>::type;
-  const P vx{a.x, b.x}, vy{a.y, b.y}, vz{a.z, b.z};
-  const P rx{rate_a.x, rate_b.x}, ry{rate_a.y, rate_b.y}, rz{rate_a.z, rate_b.z}, scale{scale_a, scale_b};
-  const P mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
-  const P my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
-  const P mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
-  const P wx = vx + mx * t.gain + rx * scale;
-  const P wy = vy + my * t.gain + ry * scale;
-  const P wz = vz + mz * t.gain + rz * scale;
-  const P along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
-  const P ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
-  return {{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}};
+  P x{a.x, b.x}, y{a.y, b.y}, z{a.z, b.z};
+  turn_lanes(t, x, y, z, P{rate_a.x, rate_b.x}, P{rate_a.y, rate_b.y}, P{rate_a.z, rate_b.z}, P{scale_a, scale_b});
+  return {{x[0], y[0], z[0]}, {x[1], y[1], z[1]}};
 #else
   return {t(a, rate_a, scale_a), t(b, rate_b, scale_b)};
 #endif
@@ -208,18 +217,11 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorQuad<T> advance_quad(const FrameTurn<T>
     return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), bond.first, bond.second}};
   } else {
     using Q = typename QuadOf<T>::type;
-    const Q vx{v0.x, v1.x, v2.x, v3.x}, vy{v0.y, v1.y, v2.y, v3.y}, vz{v0.z, v1.z, v2.z, v3.z};
-    const Q rx{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x}, ry{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y},
-        rz{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z}, sc{scale0, scale1, scale2, scale3};
-    const Q mx = t.row_x.x * vx + t.row_x.y * vy + t.row_x.z * vz;
-    const Q my = t.row_y.x * vx + t.row_y.y * vy + t.row_y.z * vz;
-    const Q mz = t.row_z.x * vx + t.row_z.y * vy + t.row_z.z * vz;
-    const Q wx = vx + mx * t.gain + rx * sc;
-    const Q wy = vy + my * t.gain + ry * sc;
-    const Q wz = vz + mz * t.gain + rz * sc;
-    const Q along = wx * t.normal.x + wy * t.normal.y + wz * t.normal.z;
-    const Q ox = wx - t.normal.x * along, oy = wy - t.normal.y * along, oz = wz - t.normal.z * along;
-    return {{{ox[0], oy[0], oz[0]}, {ox[1], oy[1], oz[1]}, {ox[2], oy[2], oz[2]}, {ox[3], oy[3], oz[3]}}};
+    Q x{v0.x, v1.x, v2.x, v3.x}, y{v0.y, v1.y, v2.y, v3.y}, z{v0.z, v1.z, v2.z, v3.z};
+    turn_lanes(t, x, y, z, Q{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x},
+               Q{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y}, Q{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z},
+               Q{scale0, scale1, scale2, scale3});
+    return {{{x[0], y[0], z[0]}, {x[1], y[1], z[1]}, {x[2], y[2], z[2]}, {x[3], y[3], z[3]}}};
   }
 #else
   return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), t(v2, rate_even, scale2), t(v3, rate_odd, scale3)}};
