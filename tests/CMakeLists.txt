@@ -30,12 +30,14 @@ if(BONDLAW_HAVE_MARCH_NATIVE)
   # The contact tests once more for this machine: with AVX the parallel
   # bond's four vectors turn 4-wide in double too (without it, as a pair and
   # two single turns), and the frame-turn test holds the 4-wide set to the
-  # single turn.
+  # single turn. Without contraction, as the bit-for-bit checks (pure and
+  # in-place steps) need: GCC may contract a * b + c into FMAs differently
+  # where the same step is inlined into different code.
   add_executable(test_contact_native test_contact.cpp)
   target_link_libraries(test_contact_native PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
                         bondlaw_project_flags)
   target_include_directories(test_contact_native PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-  target_compile_options(test_contact_native PRIVATE -march=native)
+  target_compile_options(test_contact_native PRIVATE -march=native -ffp-contract=off)
   add_test(NAME contact_native COMMAND test_contact_native)
 endif()
 

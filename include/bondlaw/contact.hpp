@@ -567,7 +567,6 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
   if (&before != &after) after = before;
   State* __restrict state = &after;  // from here on the state is reached only through this pointer
   State& s = *state;
-  ContactLoads<T> loads{};
   Event event{};
   const Vec3<T> n = k.normal;
 
@@ -625,7 +624,10 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
       Fs = s.bond_shear_force;
       Mr = b.rolling_moment;
       Mt = b.twisting_moment;
-      loads = assemble();
+      // The loads go straight to loads_out: through a local that the cold
+      // path may replace, GCC copied them via the stack in 32-byte blocks,
+      // each waiting on the scalar stores just made (the minimal serial
+      // step ran at 18 ns instead of 10).
       if (bond->breakable) {
         const FailureDiagnostics<T> f =
             check_failure(fit_, bond->strength, Fn, squared_norm(s.bond_shear_force), b.Mr2, b.Mt2);
@@ -636,10 +638,11 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
           if constexpr (F.twisting) history.twisting_moment = s.bond_twisting_moment;
           const Result broken = break_serial(history, *bond, f.fn, Fn, n, k.overlap, k.radius1, k.radius2, Kn_p);
           s = broken.state;
-          loads = broken.loads;
+          loads_out = broken.loads;
+          return event;
         }
       }
-      loads_out = loads;
+      loads_out = assemble();
       return event;
     }
   }
