@@ -139,25 +139,10 @@ struct FrameTurn {
 #else
 #define BONDLAW_VECTOR_BYTES 16
 #endif
-template <class T>
-struct PairOf;
-template <>
-struct PairOf<double> {
-  typedef double type __attribute__((vector_size(16)));
-};
-template <>
-struct PairOf<float> {
-  typedef float type __attribute__((vector_size(8)));
-};
-template <class T>
-struct QuadOf;
-template <>
-struct QuadOf<double> {
-  typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct QuadOf<float> {
-  typedef float type __attribute__((vector_size(16)));
+// A vector of `Lanes` values of T (GCC/Clang vector extension).
+template <class T, int Lanes>
+struct LanesOf {
+  typedef T type __attribute__((vector_size(Lanes * sizeof(T))));
 };
 
 // FrameTurn's operations on the lanes of vectors (x, y, z: the components
@@ -190,7 +175,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorPair<T> advance_pair(const FrameTurn<T>
                                                               const Vec3<T>& rate_a, T scale_a, const Vec3<T>& b,
                                                               const Vec3<T>& rate_b, T scale_b) noexcept {
 #ifdef BONDLAW_PAIRED_TURN
-  using P = typename PairOf<T>::type;
+  using P = typename LanesOf<T, 2>::type;
   P x{a.x, b.x}, y{a.y, b.y}, z{a.z, b.z};
   turn_lanes(t, x, y, z, P{rate_a.x, rate_b.x}, P{rate_a.y, rate_b.y}, P{rate_a.z, rate_b.z}, P{scale_a, scale_b});
   return {{x[0], y[0], z[0]}, {x[1], y[1], z[1]}};
@@ -216,7 +201,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE VectorQuad<T> advance_quad(const FrameTurn<T>
     const VectorPair<T> bond = advance_pair(t, v2, rate_even, scale2, v3, rate_odd, scale3);
     return {{t(v0, rate_even, scale0), t(v1, rate_odd, scale1), bond.first, bond.second}};
   } else {
-    using Q = typename QuadOf<T>::type;
+    using Q = typename LanesOf<T, 4>::type;
     Q x{v0.x, v1.x, v2.x, v3.x}, y{v0.y, v1.y, v2.y, v3.y}, z{v0.z, v1.z, v2.z, v3.z};
     turn_lanes(t, x, y, z, Q{rate_even.x, rate_odd.x, rate_even.x, rate_odd.x},
                Q{rate_even.y, rate_odd.y, rate_even.y, rate_odd.y}, Q{rate_even.z, rate_odd.z, rate_even.z, rate_odd.z},
@@ -683,16 +668,14 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto ContactLaw<T, F, ContactShrink>::step_im
     s.shear_force = detail::limit_magnitude(shear_turned, sliding_limit(p.friction, Fn_p));
     Fn = Fn_p;
     Fs = s.shear_force;
-    if constexpr (F.rolling || F.twisting) {
-      if constexpr (F.rolling) {
-        s.rolling_moment = detail::limit_magnitude(rolling_turned, rolling_limit(p.crushing_factor, Fn_p, Rc));
-        Mr = s.rolling_moment;
-      }
-      if constexpr (F.twisting) {
-        s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
-                                                twisting_limit(p.friction, Fn_p, Rc));
-        Mt = s.twisting_moment;
-      }
+    if constexpr (F.rolling) {
+      s.rolling_moment = detail::limit_magnitude(rolling_turned, rolling_limit(p.crushing_factor, Fn_p, Rc));
+      Mr = s.rolling_moment;
+    }
+    if constexpr (F.twisting) {
+      s.twisting_moment = detail::limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                              twisting_limit(p.friction, Fn_p, Rc));
+      Mt = s.twisting_moment;
     }
   }
 
