@@ -5,6 +5,7 @@
 
 #include <bondlaw/bondlaw.hpp>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -135,4 +136,52 @@ TEST_CASE_TEMPLATE("batched path equals the scalar step, minimal bonded and unbo
 TEST_CASE_TEMPLATE("bond-only batched path equals step_bond, full and minimal bonded models", T, float, double) {
   compare_paths<T, bondlaw::full_model, true>();
   compare_paths<T, bondlaw::minimal_bonded, true>();
+}
+
+// The owning SoA storage: every enabled column its own zeroed range in one
+// buffer; large columns one cache line apart along the 4 KiB page, so that
+// the streams of a batch do not alias in L1 (docs/performance.md); disabled
+// columns null; copies independent.
+TEST_CASE_TEMPLATE("SoA storage: separate zeroed columns, staggered along the page", T, float, double) {
+  const std::size_t n = 100000;  // 400-800 kB per column: large
+  bondlaw::ContactArrays<T, bondlaw::full_model> contacts(n);
+  bondlaw::LoadArrays<T> loads(n);
+  bondlaw::KinematicsArrays<T> kinematics(n);
+  const auto c = contacts.view();
+  const auto l = loads.view();
+  const auto k = kinematics.view();
+  std::vector<const T*> columns = {c.shear_force[0], c.shear_force[1], c.shear_force[2], c.rolling_moment[0],
+                                   c.twisting_moment, c.bond_shear_force[2], c.reference_overlap, c.slip,
+                                   c.initial_contact_radius, c.normal_stiffness, c.inv_moment_range, c.bond_radius,
+                                   l.force[0], l.moment[2], l.normal_force, k.normal[0], k.overlap, k.radius2};
+  for (const T* column : columns) {
+    REQUIRE(column != nullptr);
+    CHECK(reinterpret_cast<std::uintptr_t>(column) % 64 == 0);
+    for (std::size_t i = 0; i < n; i += 997) CHECK(column[i] == T(0));
+  }
+  // Line along the page: consecutive columns of a class one line apart.
+  const auto line_of = [](const T* p) { return reinterpret_cast<std::uintptr_t>(p) % 4096 / 64; };
+  CHECK((line_of(c.shear_force[1]) - line_of(c.shear_force[0])) % 64 == 1);
+  CHECK((line_of(c.shear_force[2]) - line_of(c.shear_force[1])) % 64 == 1);
+  CHECK((line_of(l.force[1]) - line_of(l.force[0])) % 64 == 1);
+  CHECK((line_of(k.normal[1]) - line_of(k.normal[0])) % 64 == 1);
+  // Columns do not overlap: writing one leaves its neighbours as they were.
+  c.shear_force[1][n - 1] = T(7);
+  c.shear_force[1][0] = T(5);
+  CHECK(c.shear_force[0][n - 1] == T(0));
+  CHECK(c.shear_force[2][0] == T(0));
+  CHECK(std::uintptr_t(c.shear_force[1] + n) <= std::uintptr_t(c.shear_force[2]));
+  // Copies own their storage.
+  bondlaw::ContactArrays<T, bondlaw::full_model> copy = contacts;
+  copy.view().shear_force[1][0] = T(9);
+  CHECK(c.shear_force[1][0] == T(5));
+  CHECK(copy.view().shear_force[1][n - 1] == T(7));
+  // A disabled feature allocates nothing.
+  bondlaw::ContactArrays<T, bondlaw::unbonded_only> unbonded(n);
+  CHECK(unbonded.view().bond_shear_force[0] == nullptr);
+  CHECK(unbonded.view().shear_force[0] != nullptr);
+  // Small columns are packed (no page per column).
+  bondlaw::ContactArrays<T, bondlaw::full_model> small(10);
+  CHECK(std::uintptr_t(small.view().shear_force[1]) - std::uintptr_t(small.view().shear_force[0]) ==
+        (10 * sizeof(T) + 63) / 64 * 64);
 }

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "contact.hpp"
@@ -226,6 +227,64 @@ struct LoadsView {
   }
 };
 
+namespace detail {
+
+// Cache-line aligned storage for the SoA columns.
+template <class T>
+struct LineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t alignment{64};
+  LineAllocator() = default;
+  template <class U>
+  constexpr LineAllocator(const LineAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), alignment)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, alignment); }
+  friend bool operator==(const LineAllocator&, const LineAllocator&) noexcept { return true; }
+};
+
+// One allocation for all the components of a storage class. Large columns
+// start one 64-byte line further along the 4 KiB page than the one before
+// (each class from its own first line): separate large allocations all start
+// at the same page offset, so their streams would share L1 sets and alias
+// each other's loads and stores (docs/performance.md). Small columns are
+// packed line by line.
+template <class T, int Components>
+class StaggeredColumns {
+ public:
+  StaggeredColumns() = default;
+  // sizes[c] elements for component c (0: not allocated, a null column).
+  StaggeredColumns(const std::size_t (&sizes)[Components], int first_line) {
+    constexpr std::size_t line = 64 / sizeof(T), page = 4096 / sizeof(T), small = 16 * page;
+    std::size_t end = 0, slot = std::size_t(first_line);
+    for (int c = 0; c < Components; ++c) {
+      if (sizes[c] == 0) continue;
+      const std::size_t wanted = slot++ * line % page;  // this column's place along the page
+      end = sizes[c] < small ? (end + line - 1) / line * line : end + (wanted + page - end % page) % page;
+      offset_[c] = end;
+      end += sizes[c];
+    }
+    storage_.assign(end, T(0));
+  }
+  T* column(int c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  const T* column(int c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+
+ private:
+  static constexpr std::size_t none = ~std::size_t(0);
+  std::vector<T, LineAllocator<T>> storage_;
+  std::array<std::size_t, Components> offset_ = make_none();
+  static constexpr std::array<std::size_t, Components> make_none() {
+    std::array<std::size_t, Components> a{};
+    a.fill(none);
+    return a;
+  }
+};
+
+// The first 64-byte line along the page of each storage class's columns
+// (26 + 7 + 15 columns: each stream of a batch on a line of its own).
+inline constexpr int contact_first_line = 0, load_first_line = 26, kinematics_first_line = 33;
+
+}  // namespace detail
+
 // Owning SoA storage of states and bond constants (only enabled components
 // are allocated).
 template <class T, Features F = full_model>
@@ -244,7 +303,7 @@ class ContactArrays {
                                            on(F.bonds && F.twisting), b, on(F.modification2), on(F.modification2),
                                            b, b, on(F.bonds && F.rolling), on(F.bonds && F.twisting), b, b, b, b,
                                            on(F.modification2)};
-    for (int c = 0; c < components; ++c) data_[c].assign(sizes[c], T(0));
+    data_ = detail::StaggeredColumns<T, components>(sizes, detail::contact_first_line);
     bond_state_.assign(b, 0);
     bond_flags_.assign(b, 0);
   }
@@ -253,7 +312,7 @@ class ContactArrays {
     ContactView<T, F> v;
     v.size = size_;
     int c = 0;
-    const auto next = [&]() { T* p = data_[c].empty() ? nullptr : data_[c].data(); ++c; return p; };
+    const auto next = [&]() { return data_.column(c++); };
     for (auto& ptr : v.shear_force) ptr = next();
     for (auto& ptr : v.rolling_moment) ptr = next();
     v.twisting_moment = next();
@@ -293,7 +352,7 @@ class ContactArrays {
  private:
   static constexpr int components = 26;
   std::size_t size_ = 0;
-  std::vector<T> data_[components];
+  detail::StaggeredColumns<T, components> data_;
   std::vector<std::uint8_t> bond_state_, bond_flags_;
 };
 
@@ -304,22 +363,25 @@ class KinematicsArrays {
 
   explicit KinematicsArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
-    for (auto& d : data_) d.assign(count, T(0));
+    size_ = count;
+    std::size_t sizes[components];
+    std::fill(std::begin(sizes), std::end(sizes), count);
+    data_ = detail::StaggeredColumns<T, components>(sizes, detail::kinematics_first_line);
   }
-  std::size_t size() const noexcept { return data_[0].size(); }
+  std::size_t size() const noexcept { return size_; }
 
   KinematicsView<T> view() const noexcept {
     KinematicsView<T> v;
-    v.size = size();
+    v.size = size_;
     v.dt = dt;
     int c = 0;
-    for (auto& ptr : v.normal) ptr = data_[c++].data();
-    v.overlap = data_[c++].data();
-    for (auto& ptr : v.contact_velocity) ptr = data_[c++].data();
-    for (auto& ptr : v.relative_angular_velocity) ptr = data_[c++].data();
-    for (auto& ptr : v.frame_rotation) ptr = data_[c++].data();
-    v.radius1 = data_[c++].data();
-    v.radius2 = data_[c++].data();
+    for (auto& ptr : v.normal) ptr = data_.column(c++);
+    v.overlap = data_.column(c++);
+    for (auto& ptr : v.contact_velocity) ptr = data_.column(c++);
+    for (auto& ptr : v.relative_angular_velocity) ptr = data_.column(c++);
+    for (auto& ptr : v.frame_rotation) ptr = data_.column(c++);
+    v.radius1 = data_.column(c++);
+    v.radius2 = data_.column(c++);
     return v;
   }
 
@@ -330,13 +392,14 @@ class KinematicsArrays {
                                   k.relative_angular_velocity.x, k.relative_angular_velocity.y,
                                   k.relative_angular_velocity.z, k.frame_rotation.x, k.frame_rotation.y,
                                   k.frame_rotation.z, k.radius1, k.radius2};
-    for (int c = 0; c < components; ++c) data_[c][i] = values[c];
+    for (int c = 0; c < components; ++c) data_.column(c)[i] = values[c];
     dt = k.dt;
   }
 
  private:
   static constexpr int components = 15;
-  std::vector<T> data_[components];
+  std::size_t size_ = 0;
+  detail::StaggeredColumns<T, components> data_;
 };
 
 template <class T>
@@ -344,25 +407,30 @@ class LoadArrays {
  public:
   explicit LoadArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
-    for (auto& d : data_) d.assign(count, T(0));
+    size_ = count;
+    std::size_t sizes[components];
+    std::fill(std::begin(sizes), std::end(sizes), count);
+    data_ = detail::StaggeredColumns<T, components>(sizes, detail::load_first_line);
   }
-  std::size_t size() const noexcept { return data_[0].size(); }
+  std::size_t size() const noexcept { return size_; }
 
   LoadsView<T> view() noexcept {
     LoadsView<T> v;
-    v.size = size();
+    v.size = size_;
     for (int c = 0; c < 3; ++c) {
-      v.force[c] = data_[c].data();
-      v.moment[c] = data_[3 + c].data();
+      v.force[c] = data_.column(c);
+      v.moment[c] = data_.column(3 + c);
     }
-    v.normal_force = data_[6].data();
+    v.normal_force = data_.column(6);
     return v;
   }
   ContactLoads<T> get(std::size_t i) noexcept { return view().get(i); }
   void set(std::size_t i, const ContactLoads<T>& l) noexcept { view().set(i, l); }
 
  private:
-  std::vector<T> data_[7];
+  static constexpr int components = 7;
+  std::size_t size_ = 0;
+  detail::StaggeredColumns<T, components> data_;
 };
 
 struct NoBreakageHandler {
