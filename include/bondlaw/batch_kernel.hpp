@@ -131,6 +131,14 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
   // The byte-wide arrays go through lane-wide scratch blocks: a byte in the
   // loop would make GCC step 16 or more contacts at once and spill.
   using Lane = std::conditional_t<sizeof(T) >= 8, std::int64_t, std::int32_t>;
+  // The failure bound's bin as wide as T where the vector units convert T to
+  // that width (AVX-512DQ for double): a 32-bit index among doubles makes GCC
+  // step 16 contacts at once, two registers per value, and spill.
+#if defined(__AVX512DQ__) || !(defined(__x86_64__) || defined(__i386__))
+  using BinIndex = Lane;
+#else
+  using BinIndex = int;
+#endif
   constexpr std::size_t block = 256;
   alignas(64) Lane lane_state[block], lane_breakable[block], lane_check[block];
   for (std::size_t start = 0; start < n; start += block) {
@@ -251,7 +259,7 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         const T inv_range = c_inv_normal_range[i], inv_moment = c_inv_moment_range[i];
         const T fn = (Fn_b + c_tensile_strength[i]) * inv_range;
         const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
-        const int bin = FailureFit<T>::bin_of(fn_clamped);
+        const BinIndex bin = FailureFit<T>::template bin_of<BinIndex>(fn_clamped);
         const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
         const T upper =
             detail::envelope_bound(nr2, mr2, squared_norm(Fsb), Mr2, Mt2, bound_s[bin], bound_r[bin], bound_t[bin]);

@@ -115,8 +115,10 @@ class FailureFit {
     return inv_sq_lower_[direction].data();
   }
 
-  BONDLAW_HOST_DEVICE static int bin_of(T fn) noexcept {
-    return std::min(static_cast<int>(fn * T(bins)), bins - 1);
+  // Index: any integer type (the batched pass picks one as wide as T).
+  template <class Index = int>
+  BONDLAW_HOST_DEVICE static Index bin_of(T fn) noexcept {
+    return std::min(static_cast<Index>(fn * T(bins)), static_cast<Index>(bins - 1));
   }
 
  private:
