@@ -41,6 +41,22 @@ if(BONDLAW_HAVE_MARCH_NATIVE)
   add_test(NAME contact_native COMMAND test_contact_native)
 endif()
 
+# The batched pass once more for AVX2 without AVX-512, where its bin index
+# comes from the bits (FailureFit::wide_bin_of) and GCC needs
+# -fno-trapping-math to vectorize (docs/performance.md); only where this
+# machine runs AVX2 code.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo bondlaw_cpuinfo)
+  check_cxx_compiler_flag(-march=x86-64-v3 BONDLAW_HAVE_MARCH_X86_64_V3)
+  if(BONDLAW_HAVE_MARCH_X86_64_V3 AND bondlaw_cpuinfo MATCHES " avx2 " AND bondlaw_cpuinfo MATCHES " fma ")
+    add_executable(test_batch_avx2 test_batch.cpp)
+    target_link_libraries(test_batch_avx2 PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
+                          bondlaw_project_flags)
+    target_compile_options(test_batch_avx2 PRIVATE -march=x86-64-v3 -fno-trapping-math -ffp-contract=off)
+    add_test(NAME batch_avx2 COMMAND test_batch_avx2)
+  endif()
+endif()
+
 # A consumer project builds against the installed package (find_package).
 if(NOT BONDLAW_SANITIZE)
   add_test(NAME install_and_consume

@@ -126,3 +126,25 @@ TEST_CASE_TEMPLATE("the tabulated envelope bounds lie below Eq. 12 everywhere", 
       CHECK((std::isinf(inv) || S * S * inv >= T(1)));  // S >= the bound; inf where the bound is 0
     }
 }
+
+// The batched pass reads the bin from the bits of 2^52 + floor(fn bins) where
+// it cannot convert to a 64-bit integer: the same bin everywhere on [0, 1],
+// bin edges included.
+TEST_CASE_TEMPLATE("wide_bin_of gives bin_of's bin over [0, 1]", T, float, double) {
+  using Fit = bondlaw::FailureFit<T>;
+  for (int i = 0; i <= 100000; ++i) {
+    const T fn = T(i) / T(100000);
+    INFO("fn = ", fn);
+    CHECK(Fit::wide_bin_of(fn) == Fit::bin_of(fn));
+  }
+  for (int b = 0; b <= Fit::bins; ++b) {  // the edges b / bins and their neighbours
+    const T edge = T(b) / T(Fit::bins);
+    for (const T fn : {edge, std::nextafter(edge, T(0)), std::nextafter(edge, T(1))}) {
+      INFO("fn = ", fn);
+      CHECK(Fit::wide_bin_of(fn) == Fit::bin_of(fn));
+    }
+  }
+  CHECK(Fit::wide_bin_of(T(0)) == 0);
+  CHECK(Fit::wide_bin_of(T(1)) == Fit::bins - 1);
+  CHECK(Fit::bin_of(T(0.5)) == Fit::bins / 2);
+}

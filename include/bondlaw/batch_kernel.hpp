@@ -131,14 +131,25 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
   // The byte-wide arrays go through lane-wide scratch blocks: a byte in the
   // loop would make GCC step 16 or more contacts at once and spill.
   using Lane = std::conditional_t<sizeof(T) >= 8, std::int64_t, std::int32_t>;
-  // The failure bound's bin as wide as T where the vector units convert T to
-  // that width (AVX-512DQ for double): a 32-bit index among doubles makes GCC
-  // step 16 contacts at once, two registers per value, and spill.
-#if defined(__AVX512DQ__) || !(defined(__x86_64__) || defined(__i386__))
+  // The failure bound's bin in an integer as wide as T: a 32-bit index among
+  // doubles makes GCC step twice the contacts a register holds, every value
+  // in two registers, and spill. Converted where the vector units can
+  // (AVX-512DQ), read from the bits where they can only round (SSE4.1, AVX2);
+  // a 32-bit index at the x86-64 baseline (no vector rounding either).
+#if !defined(__AVX512DQ__) && defined(__SSE4_1__)
+  constexpr bool bin_from_bits = sizeof(T) == 8;
+#else
+  constexpr bool bin_from_bits = false;
+#endif
+#if defined(__AVX512DQ__) || defined(__SSE4_1__) || !(defined(__x86_64__) || defined(__i386__))
   using BinIndex = Lane;
 #else
   using BinIndex = int;
 #endif
+  const auto bin_of = [](T fn_in_range) noexcept -> BinIndex {
+    if constexpr (bin_from_bits) return FailureFit<T>::wide_bin_of(fn_in_range);
+    else return FailureFit<T>::template bin_of<BinIndex>(fn_in_range);
+  };
   constexpr std::size_t block = 256;
   alignas(64) Lane lane_state[block], lane_breakable[block], lane_check[block];
   for (std::size_t start = 0; start < n; start += block) {
@@ -258,8 +269,9 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         // check_failure's fast bound, branch-free; anything it cannot prove goes to pass 2.
         const T inv_range = c_inv_normal_range[i], inv_moment = c_inv_moment_range[i];
         const T fn = (Fn_b + c_tensile_strength[i]) * inv_range;
-        const T fn_clamped = std::min(std::max(fn, T(0)), T(1));
-        const BinIndex bin = FailureFit<T>::template bin_of<BinIndex>(fn_clamped);
+        // In this order a NaN fn lands in the last bin, not at an undefined index (and fails `proven`).
+        const T fn_clamped = std::max(T(0), std::min(T(1), fn));
+        const BinIndex bin = bin_of(fn_clamped);
         const T nr2 = inv_range * inv_range, mr2 = inv_moment * inv_moment;
         const T upper =
             detail::envelope_bound(nr2, mr2, squared_norm(Fsb), Mr2, Mt2, bound_s[bin], bound_r[bin], bound_t[bin]);

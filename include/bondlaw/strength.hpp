@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 
 #include "config.hpp"
 #include "parameters.hpp"
@@ -115,10 +118,23 @@ class FailureFit {
     return inv_sq_lower_[direction].data();
   }
 
-  // Index: any integer type (the batched pass picks one as wide as T).
+  // The bin of fn in [0, 1]. Index: any integer type (the batched pass picks
+  // one as wide as T).
   template <class Index = int>
   BONDLAW_HOST_DEVICE static Index bin_of(T fn) noexcept {
     return std::min(static_cast<Index>(fn * T(bins)), static_cast<Index>(bins - 1));
+  }
+
+  // The same bin as a signed integer as wide as T, read from the bits of
+  // 2^52 + floor(fn bins) (2^23 for float) instead of converted: AVX2 has no
+  // vector conversion to 64-bit integers, this needs only a rounding, an
+  // addition and an integer subtraction (the batched pass, batch_kernel.hpp).
+  using WideIndex = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+  static WideIndex wide_bin_of(T fn) noexcept {
+    static_assert(sizeof(WideIndex) == sizeof(T) && std::numeric_limits<T>::digits <= 53);
+    constexpr T shift = T(std::uint64_t(1) << (std::numeric_limits<T>::digits - 1));
+    const WideIndex k = std::bit_cast<WideIndex>(T(std::floor(fn * T(bins)) + shift)) - std::bit_cast<WideIndex>(shift);
+    return std::min(k, static_cast<WideIndex>(bins - 1));
   }
 
  private:
