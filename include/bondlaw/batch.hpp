@@ -253,7 +253,22 @@ class StaggeredColumns {
  public:
   StaggeredColumns() = default;
   // sizes[c] elements for component c (0: not allocated, a null column).
-  StaggeredColumns(const std::size_t (&sizes)[Components], int first_line) {
+  StaggeredColumns(const std::size_t (&sizes)[Components], int first_line) { place(sizes, first_line); }
+  // Every component `count` elements.
+  StaggeredColumns(std::size_t count, int first_line) {
+    std::size_t sizes[Components];
+    std::fill(std::begin(sizes), std::end(sizes), count);
+    place(sizes, first_line);
+  }
+  T* column(int c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  const T* column(int c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+
+ private:
+  static constexpr std::size_t none = ~std::size_t(0);
+  std::vector<T, LineAllocator<T>> storage_;
+  std::array<std::size_t, Components> offset_ = make_none();
+
+  void place(const std::size_t* sizes, int first_line) {
     constexpr std::size_t line = 64 / sizeof(T), page = 4096 / sizeof(T), small = 16 * page;
     std::size_t end = 0, slot = std::size_t(first_line);
     for (int c = 0; c < Components; ++c) {
@@ -265,13 +280,6 @@ class StaggeredColumns {
     }
     storage_.assign(end, T(0));
   }
-  T* column(int c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
-  const T* column(int c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
-
- private:
-  static constexpr std::size_t none = ~std::size_t(0);
-  std::vector<T, LineAllocator<T>> storage_;
-  std::array<std::size_t, Components> offset_ = make_none();
   static constexpr std::array<std::size_t, Components> make_none() {
     std::array<std::size_t, Components> a{};
     a.fill(none);
@@ -364,9 +372,7 @@ class KinematicsArrays {
   explicit KinematicsArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
     size_ = count;
-    std::size_t sizes[components];
-    std::fill(std::begin(sizes), std::end(sizes), count);
-    data_ = detail::StaggeredColumns<T, components>(sizes, detail::kinematics_first_line);
+    data_ = detail::StaggeredColumns<T, components>(count, detail::kinematics_first_line);
   }
   std::size_t size() const noexcept { return size_; }
 
@@ -408,9 +414,7 @@ class LoadArrays {
   explicit LoadArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
     size_ = count;
-    std::size_t sizes[components];
-    std::fill(std::begin(sizes), std::end(sizes), count);
-    data_ = detail::StaggeredColumns<T, components>(sizes, detail::load_first_line);
+    data_ = detail::StaggeredColumns<T, components>(count, detail::load_first_line);
   }
   std::size_t size() const noexcept { return size_; }
 
