@@ -3,6 +3,7 @@
 // step_batch those of step(), step_batch_bonds those of step_bond().
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <bondlaw/bondlaw.hpp>
 #include <cmath>
 #include <cstdint>
@@ -180,8 +181,23 @@ TEST_CASE_TEMPLATE("SoA storage: separate zeroed columns, staggered along the pa
   bondlaw::ContactArrays<T, bondlaw::unbonded_only> unbonded(n);
   CHECK(unbonded.view().bond_shear_force[0] == nullptr);
   CHECK(unbonded.view().shear_force[0] != nullptr);
-  // Small columns are packed (no page per column).
+  // Small columns: packed, an odd number of lines apart (no page per column).
   bondlaw::ContactArrays<T, bondlaw::full_model> small(10);
   CHECK(std::uintptr_t(small.view().shear_force[1]) - std::uintptr_t(small.view().shear_force[0]) ==
-        (10 * sizeof(T) + 63) / 64 * 64);
+        (((10 * sizeof(T) + 63) / 64) | 1) * 64);
+  // A block of 256 contacts (a whole number of lines, 32 for double): every
+  // column of the block on a line of its own along the page.
+  for (const std::size_t count : {std::size_t(256), std::size_t(512), std::size_t(1000), std::size_t(100000)}) {
+    bondlaw::ContactArrays<T, bondlaw::full_model> block(count);
+    const auto b = block.view();
+    const T* block_columns[] = {b.shear_force[0], b.shear_force[1], b.shear_force[2], b.rolling_moment[0],
+                                b.rolling_moment[1], b.rolling_moment[2], b.twisting_moment,
+                                b.bond_shear_force[0], b.bond_shear_force[1], b.bond_shear_force[2],
+                                b.reference_overlap, b.slip, b.normal_stiffness, b.inv_moment_range};
+    std::vector<std::uintptr_t> lines;
+    for (const T* column : block_columns) lines.push_back(line_of(column));
+    std::sort(lines.begin(), lines.end());
+    INFO("count = ", count);
+    CHECK(std::adjacent_find(lines.begin(), lines.end()) == lines.end());
+  }
 }

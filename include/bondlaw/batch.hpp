@@ -246,8 +246,9 @@ struct LineAllocator {
 // start one 64-byte line further along the 4 KiB page than the one before
 // (each class from its own first line): separate large allocations all start
 // at the same page offset, so their streams would share L1 sets and alias
-// each other's loads and stores (docs/performance.md). Small columns are
-// packed line by line.
+// each other's loads and stores (docs/performance.md). Small columns follow
+// each other an odd number of lines apart: up to 64 of them, all of one size,
+// then start on 64 different lines of the page.
 template <class T, int Components>
 class StaggeredColumns {
  public:
@@ -273,10 +274,18 @@ class StaggeredColumns {
     std::size_t end = 0, slot = std::size_t(first_line);
     for (int c = 0; c < Components; ++c) {
       if (sizes[c] == 0) continue;
-      const std::size_t wanted = slot++ * line % page;  // this column's place along the page
-      end = sizes[c] < small ? (end + line - 1) / line * line : end + (wanted + page - end % page) % page;
-      offset_[c] = end;
-      end += sizes[c];
+      const std::size_t lines = (sizes[c] + line - 1) / line;
+      if (sizes[c] >= small) {
+        const std::size_t wanted = slot++ * line % page;  // this column's place along the page
+        offset_[c] = end + (wanted + page - end % page) % page;
+        end = offset_[c] + lines * line;
+      } else {
+        // An odd number of lines from one column to the next (a column of 256
+        // doubles is 32 lines: packed tight, every other column would start
+        // at the same page offset).
+        offset_[c] = end;
+        end += (lines | 1) * line;
+      }
     }
     storage_.assign(end, T(0));
   }
