@@ -134,8 +134,9 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
   // The failure bound's bin in an integer as wide as T: a 32-bit index among
   // doubles makes GCC step twice the contacts a register holds, every value
   // in two registers, and spill. Converted where the vector units can
-  // (AVX-512DQ), read from the bits where they can only round (SSE4.1, AVX2);
-  // a 32-bit index at the x86-64 baseline (no vector rounding either).
+  // (AVX-512DQ; off x86, assumed), read from the bits where they can only
+  // round (SSE4.1, AVX2); a 32-bit index at the x86-64 baseline (no vector
+  // rounding either). Measured on x86 only (docs/performance.md).
 #if !defined(__AVX512DQ__) && defined(__SSE4_1__)
   constexpr bool bin_from_bits = sizeof(T) == 8;
 #else
