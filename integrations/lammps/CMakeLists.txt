@@ -14,11 +14,24 @@ add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp)
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
 # The bond style's own code generation (LAMMPS itself is Debian's baseline
-# build): x86-64-v3 gives it FMA and three-operand AVX. Empty: the compiler's default.
-set(BONDLAW_LAMMPS_ARCH "" CACHE STRING "-march for bond_style bondlaw (empty: compiler default)")
+# build). native: this machine's vector units, where the batched bond step
+# vectorizes (the driver is built where it runs); empty: the compiler's default
+# (x86-64 baseline, where GCC leaves the batch scalar: ~2.5x slower per bond).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
+if(BONDLAW_HAVE_MARCH_NATIVE)
+  set(bondlaw_lammps_default_arch native)
+else()
+  set(bondlaw_lammps_default_arch "")
+endif()
+set(BONDLAW_LAMMPS_ARCH "${bondlaw_lammps_default_arch}" CACHE STRING
+    "-march for bond_style bondlaw (native: this machine; empty: compiler default)")
 # GCC's basic-block (SLP) vectorizer costs the inlined bond step ~100 of its
 # instructions here (docs/contact-law.md): off for the bond style.
 target_compile_options(lmp_bondlaw PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+# As for the library's own targets: sqrt without errno (a branch per call), so
+# that the batch's kinematics loop vectorizes.
+target_compile_options(lmp_bondlaw PRIVATE -fno-math-errno)
 if(BONDLAW_LAMMPS_ARCH)
   target_compile_options(lmp_bondlaw PRIVATE -march=${BONDLAW_LAMMPS_ARCH})
 endif()

@@ -21,6 +21,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -61,7 +62,23 @@ namespace {
 Fix *make_prune_fix(LAMMPS *lmp, int narg, char **arg) { return new FixBondlawPrune(lmp, narg, arg); }
 }  // namespace
 
-int FixBondlawPrune::setmask() { return FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR; }
+int FixBondlawPrune::setmask() {
+  return FixConst::PRE_EXCHANGE | FixConst::MIN_PRE_EXCHANGE | FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR |
+         FixConst::POST_RUN;
+}
+
+// The records must be current before any fix moves atoms in its pre_exchange.
+void FixBondlawPrune::init() {
+  for (int i = 0; i < modify->nfix && modify->fix[i] != this; ++i)
+    if (modify->fix[i]->pre_exchange_migrate)
+      fail_all(error, std::string("fix ") + modify->fix[i]->style + " (id " + modify->fix[i]->id +
+                          ") moves atoms before fix " + id + " stores the bonds' state: declare 'fix " + id +
+                          " all bondlaw/prune' before it");
+}
+
+void FixBondlawPrune::pre_exchange() {
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->store_records();
+}
 
 void FixBondlawPrune::pre_neighbor() {
   if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->prune_broken_bonds();
@@ -147,6 +164,7 @@ void BondBondlaw::build_laws() {
   const bondlaw::ParticleParameters<double> particle(particle_);
   const bondlaw::PostFailureParameters<double> post({.crushed_fn = crushed_fn_});
   laws_.assign(1, Law(particle));
+  step_law_ = Law(particle, bondlaw::BondMaterial<double>{}, bondlaw::FailureFit<double>{}, post);
   post_failure_type_ = 0;
   for (std::size_t t = 1; t < coefficients_.size(); ++t) {
     const TypeCoefficients &c = coefficients_[t];
@@ -236,48 +254,62 @@ double *BondBondlaw::record_of(int atom_index, int slot) {
   return atom->darray[state_index_][atom_index] + std::size_t(slot) * record_doubles;
 }
 
-// Bond n is no longer an intact bond: new_type 0 (broken) or the post-failure type.
-// slot2 >= 0: the partner's copy of the bond (newton_bond off, partner owned here).
-void BondBondlaw::switch_type(int n, int i1, int slot1, int i2, int slot2, int new_type) {
-  neighbor->bondlist[n][2] = new_type;
-  atom->bond_type[i1][slot1] = new_type;
-  if (slot2 >= 0) atom->bond_type[i2][slot2] = new_type;
+// Bond n is no longer an intact bond: new_type 0 (broken) or the post-failure
+// type, in the bond list and in its atoms' bond arrays.
+void BondBondlaw::switch_type(int n, int new_type) {
+  int **bondlist = neighbor->bondlist;
+  bondlist[n][2] = new_type;
+  atom->bond_type[bondlist[n][0]][slot1_[std::size_t(n)]] = new_type;
+  if (slot2_[std::size_t(n)] >= 0) atom->bond_type[bondlist[n][1]][slot2_[std::size_t(n)]] = new_type;
 }
 
-void BondBondlaw::compute(int eflag, int vflag) {
-  ev_init(eflag, vflag);
-  double **x = atom->x, **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
-  const double *radius = atom->radius;
-  const tagint *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const int newton_bond = force->newton_bond;
-  const bool setup = update->setupflag != 0;
-  const double dt = setup ? 0.0 : update->dt;  // setup: loads of the present state, no increment
-  int **bondlist = neighbor->bondlist;
-  const int nbondlist = neighbor->nbondlist;
+std::pair<int, int> BondBondlaw::spheres_of(int n) const {
+  const int i1 = neighbor->bondlist[n][0], i2 = neighbor->bondlist[n][1];
+  return atom->tag[i1] > atom->tag[i2] ? std::pair{i2, i1} : std::pair{i1, i2};
+}
 
+BondBondlaw::Kinematics BondBondlaw::kinematics_of(int a, int b, double dt) const {
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const double *radius = atom->radius;
+  return bondlaw::contact_kinematics(vec(x[a]), vec(v[a]), vec(omega[a]), radius[a], vec(x[b]), vec(v[b]),
+                                     vec(omega[b]), radius[b], dt);
+}
+
+void BondBondlaw::load_bonds() {
+  const int nbondlist = neighbor->nbondlist;
+  int **bondlist = neighbor->bondlist;
+  const tagint *tag = atom->tag;
+  const double *radius = atom->radius;
+  const auto count = std::size_t(nbondlist);
+  bonds_.resize(count);
+  slot1_.assign(count, -1);
+  slot2_.assign(count, -1);
+  tag1_.assign(count, 0);
+  sphere1_.resize(count);
+  sphere2_.resize(count);
+  gap_.assign(count, 0.0);
+  const bondlaw::ContactView<double> view = bonds_.view();
   for (int n = 0; n < nbondlist; ++n) {
-    const int type = bondlist[n][2];
-    if (type <= 0) continue;
-    const int i1 = bondlist[n][0], i2 = bondlist[n][1];
+    const auto e = std::size_t(n);
+    const int type = bondlist[n][2], i1 = bondlist[n][0], i2 = bondlist[n][1];
+    tag1_[e] = tag[i1];
+    std::tie(sphere1_[e], sphere2_[e]) = spheres_of(n);
+    if (type <= 0) continue;  // switched off: a zero state, never written back
     const int slot = slot_of(i1, tag[i2]);
-    if (slot < 0) fail_one(error, "bond_style bondlaw: bond " + std::to_string(tag[i1]) + "-" +
-                                        std::to_string(tag[i2]) + " not found in its atom's bond list");
+    if (slot < 0)
+      fail_one(error, "bond_style bondlaw: bond " + std::to_string(tag[i1]) + "-" + std::to_string(tag[i2]) +
+                          " not found in its atom's bond list");
+    slot1_[e] = slot;
+    // newton_bond off with both atoms here: one bond-list entry, two records to keep equal.
+    slot2_[e] = !force->newton_bond && i2 < atom->nlocal ? slot_of(i2, tag[i1]) : -1;
     double *stored = record_of(i1, slot);
     Record r;
     std::memcpy(static_cast<void *>(&r), stored, sizeof r);
-
-    // Sphere 1 is the atom with the smaller id: every rank and every copy of
-    // the bond (newton_bond off) computes the same thing in the same order.
-    const bool swapped = tag[i1] > tag[i2];
-    const int a = swapped ? i2 : i1, b = swapped ? i1 : i2;
-    const bondlaw::ContactKinematics<double> k = bondlaw::contact_kinematics(
-        vec(x[a]), vec(v[a]), vec(omega[a]), radius[a], vec(x[b]), vec(v[b]), vec(omega[b]), radius[b], dt);
-    const Law &law = laws_[std::size_t(type)];
-    const bool post_failure = coefficients_[std::size_t(type)].post_failure;
-
     if (r.formed == 0.0) {  // first sight: the bond's constants from geometry and material
-      if (post_failure) fail_one(error, "bond_style bondlaw: a post_failure bond type needs a broken bond");
+      if (coefficients_[std::size_t(type)].post_failure)
+        fail_one(error, "bond_style bondlaw: a post_failure bond type needs a broken bond");
+      const auto [a, b] = spheres_of(n);
+      const Kinematics k = kinematics_of(a, b, 0.0);
       const auto found = geometry_.find(pair_key(tag[a], tag[b]));
       double Db = 0, Hb = 0;
       if (found != geometry_.end()) {
@@ -288,76 +320,266 @@ void BondBondlaw::compute(int eflag, int vflag) {
                                     2 * bondlaw::harmonic_mean_radius(radius[a], radius[b]));  // Eq. 15
         Hb = std::max(0.0, -k.overlap);
       }
+      const Law &law = laws_[std::size_t(type)];
       try {
         r.bond = law.make_bond(radius[a], radius[b], Db, Hb);
-      } catch (const std::invalid_argument &e) {
+      } catch (const std::invalid_argument &ex) {
         fail_one(error, "bond_style bondlaw: bond " + std::to_string(tag[a]) + "-" + std::to_string(tag[b]) +
-                              ": " + e.what());
+                            ": " + ex.what());
       }
       r.state = law.form_bond({}, r.bond, k.overlap);
       r.gap = Hb;
       r.formed = 1.0;
       std::memcpy(stored, &r, sizeof r);
+      if (slot2_[e] >= 0) std::memcpy(record_of(i2, slot2_[e]), &r, sizeof r);
     }
-
-    // In place on the local copy of the record: no Result to copy in and out.
-    bondlaw::ContactLoads<double> contact_loads;
-    const Law::Event event = post_failure ? law.step_in_place(r.state, k, contact_loads)
-                                          : law.step_bond_in_place(r.state, r.bond, k, contact_loads);
-    const bondlaw::SphereLoads<double> loads = bondlaw::sphere_loads(contact_loads, k);
-    if (newton_bond || a < nlocal) {
-      add(f[a], loads.force1);
-      add(torque[a], loads.torque1);
-    }
-    if (newton_bond || b < nlocal) {
-      add(f[b], loads.force2);
-      add(torque[b], loads.torque2);
-    }
-    if (evflag) {
-      const double share = newton_bond ? 1.0 : 0.5 * ((a < nlocal) + (b < nlocal));
-      if (eflag_global && r.state.bond != bondlaw::BondState::none) {  // elastic energy of the bond springs
-        const double Fn = r.bond.normal_stiffness * (k.overlap - r.state.reference_overlap);
-        double e = Fn * Fn / r.bond.normal_stiffness +
-                   bondlaw::squared_norm(r.state.bond_shear_force) / r.bond.shear_stiffness;
-        e += bondlaw::squared_norm(r.state.bond_rolling_moment) / r.bond.rolling_stiffness;
-        e += r.state.bond_twisting_moment * r.state.bond_twisting_moment / r.bond.twisting_stiffness;
-        energy += 0.5 * e * share;
-      }
-      if (vflag_global) {  // (x_a - x_b) (x) force on a, as ev_tally does for a central bond
-        const V d = vec(x[a]) - vec(x[b]), F = loads.force1;
-        virial[0] += share * d.x * F.x;
-        virial[1] += share * d.y * F.y;
-        virial[2] += share * d.z * F.z;
-        virial[3] += share * d.x * F.y;
-        virial[4] += share * d.x * F.z;
-        virial[5] += share * d.y * F.z;
-      }
-    }
-    if (setup) continue;  // setup computes loads only: the history moves with the steps
-
-    // Commit the history: the state leads the record, the constants stay as
-    // they are. The partner's copy follows when this rank owns both atoms.
-    static_assert(offsetof(Record, state) == 0);
-    std::memcpy(stored, &r.state, sizeof r.state);
-    const int partner_slot = !newton_bond && i2 < nlocal ? slot_of(i2, tag[i1]) : -1;
-    if (partner_slot >= 0) std::memcpy(record_of(i2, partner_slot), stored, sizeof(Record));
-
-    if (event.occurred()) {
-      // Serial bonds with Modification 1's offset go on as post-failure
-      // contacts where a post_failure type exists; everything else is off.
-      const bool offset = event.type == bondlaw::BondType::serial && r.state.reference_overlap != 0.0;
-      switch_type(n, i1, slot, i2, partner_slot, offset ? post_failure_type_ : 0);
-      // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
-      if (newton_bond || i2 < nlocal || a == i1) {
-        const auto &d = event.diagnostics;
-        pending_.push_back({double(update->ntimestep), double(tag[a]), double(tag[b]), double(event.mode),
-                            double(event.type), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
-      }
-    } else if (post_failure && k.overlap < r.state.reference_overlap - r.gap) {
-      switch_type(n, i1, slot, i2, partner_slot, 0);  // the post-failure contact has opened by more than its gap: over
-    }
+    view.set_state(e, r.state);
+    view.set_bond(e, r.bond);
+    gap_[e] = r.gap;
   }
-  if (!setup && (update->ntimestep % flush_every_ == 0 || update->ntimestep == update->laststep)) flush_events();
+  loaded_build_ = neighbor->ncalls;
+  records_behind_ = false;
+}
+
+void BondBondlaw::store_records() {
+  if (!records_behind_) return;
+  int **bondlist = neighbor->bondlist;
+  if (std::size_t(neighbor->nbondlist) != bonds_.size() || loaded_build_ != neighbor->ncalls)
+    fail_one(error, "bond_style bondlaw: the bond list changed before the bonds' state was stored");
+  const bondlaw::ContactView<double> view = bonds_.view();
+  static_assert(offsetof(Record, state) == 0);  // the state leads the record; the constants stay as they are
+  for (std::size_t e = 0; e < bonds_.size(); ++e) {
+    if (slot1_[e] < 0) continue;
+    const int i1 = bondlist[e][0];
+    if (i1 >= atom->nlocal || atom->tag[i1] != tag1_[e])
+      fail_one(error, "bond_style bondlaw: atoms moved before the bonds' state was stored (a fix that migrates "
+                      "atoms in pre_exchange, such as fix balance, must come after 'fix " + prune_fix_id_ +
+                          " all bondlaw/prune': declare that fix first)");
+    double *stored = record_of(i1, slot1_[e]);
+    const Law::State state = view.state(e);
+    std::memcpy(stored, &state, sizeof state);
+    if (slot2_[e] >= 0) std::memcpy(record_of(bondlist[e][1], slot2_[e]), stored, sizeof(Record));
+  }
+  records_behind_ = false;
+}
+
+void BondBondlaw::apply_loads(int a, int b, const bondlaw::SphereLoads<double> &sphere) {
+  double **f = atom->f, **torque = atom->torque;
+  const int nlocal = atom->nlocal, newton_bond = force->newton_bond;
+  if (newton_bond || a < nlocal) {
+    add(f[a], sphere.force1);
+    add(torque[a], sphere.torque1);
+  }
+  if (newton_bond || b < nlocal) {
+    add(f[b], sphere.force2);
+    add(torque[b], sphere.torque2);
+  }
+}
+
+void BondBondlaw::tally(int a, int b, const V &force1, double overlap, const Law::State &state,
+                        const Law::Bond &bond) {
+  const int nlocal = atom->nlocal;
+  const double share = force->newton_bond ? 1.0 : 0.5 * ((a < nlocal) + (b < nlocal));
+  if (eflag_global && state.bond != bondlaw::BondState::none) {  // elastic energy of the bond springs
+    const double Fn = bond.normal_stiffness * (overlap - state.reference_overlap);
+    double e = Fn * Fn / bond.normal_stiffness + bondlaw::squared_norm(state.bond_shear_force) / bond.shear_stiffness;
+    e += bondlaw::squared_norm(state.bond_rolling_moment) / bond.rolling_stiffness;
+    e += state.bond_twisting_moment * state.bond_twisting_moment / bond.twisting_stiffness;
+    energy += 0.5 * e * share;
+  }
+  if (vflag_global) {  // (x_a - x_b) (x) force on a, as ev_tally does for a central bond
+    double **x = atom->x;
+    const V d = vec(x[a]) - vec(x[b]);
+    virial[0] += share * d.x * force1.x;
+    virial[1] += share * d.y * force1.y;
+    virial[2] += share * d.z * force1.z;
+    virial[3] += share * d.x * force1.y;
+    virial[4] += share * d.x * force1.z;
+    virial[5] += share * d.y * force1.z;
+  }
+}
+
+void BondBondlaw::report_breakage(int n, const Law::Event &event, const Law::State &after) {
+  // Serial bonds with Modification 1's offset go on as post-failure contacts
+  // where a post_failure type exists; everything else is off.
+  const bool offset = event.type == bondlaw::BondType::serial && after.reference_overlap != 0.0;
+  switch_type(n, offset ? post_failure_type_ : 0);
+  // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
+  const int i1 = neighbor->bondlist[n][0], i2 = neighbor->bondlist[n][1];
+  const auto [a, b] = spheres_of(n);
+  if (force->newton_bond || i2 < atom->nlocal || a == i1) {
+    const auto &d = event.diagnostics;
+    pending_.push_back({double(update->ntimestep), double(atom->tag[a]), double(atom->tag[b]), double(event.mode),
+                        double(event.type), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
+  }
+}
+
+// Setup: the loads of the present state (dt = 0), no breakage; the history moves with the steps.
+void BondBondlaw::compute_setup() {
+  const bondlaw::ContactView<double> view = bonds_.view();
+  for (int n = 0; n < neighbor->nbondlist; ++n) {
+    const int type = neighbor->bondlist[n][2];
+    if (type <= 0) continue;
+    const auto [a, b] = spheres_of(n);
+    const Kinematics k = kinematics_of(a, b, 0.0);
+    Law::State state = view.state(std::size_t(n));
+    const Law::Bond bond = view.bond(std::size_t(n));
+    const Law &law = laws_[std::size_t(type)];
+    Loads loads;
+    if (coefficients_[std::size_t(type)].post_failure) law.step_in_place(state, k, loads);
+    else law.step_bond_in_place(state, bond, k, loads);
+    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(loads, k);
+    apply_loads(a, b, sphere);
+    if (evflag) tally(a, b, sphere.force1, k.overlap, state, bond);
+  }
+}
+
+// Bonds [start, start + count) of the bond list, one step: the spheres
+// gathered, their kinematics (vectorized), the library's batched bond step,
+// the scalar post-failure contacts, each sphere's loads (vectorized), then
+// the loads added to the atoms in bond-list order.
+void BondBondlaw::step_block(int start, int count, double dt) {
+  int **bondlist = neighbor->bondlist;
+  // LAMMPS's per-atom arrays are contiguous rows: index them from their first element.
+  const double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0], *radius = atom->radius;
+  int types[block];
+  const int *sphere1 = &sphere1_[std::size_t(start)], *sphere2 = &sphere2_[std::size_t(start)];
+  double(*branch)[column_stride] = batch_, (*v1)[column_stride] = batch_ + 3, (*v2)[column_stride] = batch_ + 6,
+         (*w1)[column_stride] = batch_ + 9, (*w2)[column_stride] = batch_ + 12, *R1 = batch_[15], *R2 = batch_[16];
+  for (int j = 0; j < count; ++j) {
+    types[j] = bondlist[start + j][2];  // before breakage switches it
+    const std::size_t a = std::size_t(sphere1[j]), b = std::size_t(sphere2[j]);
+    for (std::size_t c = 0; c < 3; ++c) {
+      branch[c][j] = x[3 * b + c] - x[3 * a + c];
+      v1[c][j] = v[3 * a + c];
+      v2[c][j] = v[3 * b + c];
+      w1[c][j] = omega[3 * a + c];
+      w2[c][j] = omega[3 * b + c];
+    }
+    R1[j] = radius[a];
+    R2[j] = radius[b];
+  }
+  double(*k_column)[column_stride] = batch_ + gathered_columns;
+  BONDLAW_VECTORIZE
+  for (int j = 0; j < count; ++j) {
+    // contact_kinematics with sphere 1 at the origin: the same branch vector, the same numbers.
+    const Kinematics k = bondlaw::contact_kinematics(V{}, V{v1[0][j], v1[1][j], v1[2][j]},
+                                                     V{w1[0][j], w1[1][j], w1[2][j]}, R1[j],
+                                                     V{branch[0][j], branch[1][j], branch[2][j]},
+                                                     V{v2[0][j], v2[1][j], v2[2][j]},
+                                                     V{w2[0][j], w2[1][j], w2[2][j]}, R2[j], dt);
+    const double values[15] = {k.normal.x, k.normal.y, k.normal.z, k.overlap,
+                               k.contact_velocity.x, k.contact_velocity.y, k.contact_velocity.z,
+                               k.relative_angular_velocity.x, k.relative_angular_velocity.y,
+                               k.relative_angular_velocity.z, k.frame_rotation.x, k.frame_rotation.y,
+                               k.frame_rotation.z, k.radius1, k.radius2};
+    for (int c = 0; c < 15; ++c) k_column[c][j] = values[c];
+  }
+  const bondlaw::ContactView<double> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
+  bondlaw::KinematicsView<double> kinematics;
+  kinematics.size = std::size_t(count);
+  kinematics.dt = dt;
+  for (int c = 0; c < 3; ++c) {
+    kinematics.normal[c] = k_column[c];
+    kinematics.contact_velocity[c] = k_column[4 + c];
+    kinematics.relative_angular_velocity[c] = k_column[7 + c];
+    kinematics.frame_rotation[c] = k_column[10 + c];
+  }
+  kinematics.overlap = k_column[3];
+  kinematics.radius1 = k_column[13];
+  kinematics.radius2 = k_column[14];
+  double(*l_column)[column_stride] = batch_ + gathered_columns + kinematics_columns;
+  bondlaw::LoadsView<double> loads;
+  loads.size = std::size_t(count);
+  for (int c = 0; c < 3; ++c) {
+    loads.force[c] = l_column[c];
+    loads.moment[c] = l_column[3 + c];
+  }
+  loads.normal_force = l_column[6];
+  // Broken and switched-off bonds carry no bond loads here and are never flagged.
+  bondlaw::step_batch_bonds(step_law_, contacts, kinematics, loads, batch_flags_,
+                            [&](std::size_t j, const Law::Event &event) {
+                              report_breakage(start + int(j), event, contacts.state(j));
+                            });
+  if (post_failure_type_ > 0)
+    for (int j = 0; j < count; ++j) {
+      if (types[j] != post_failure_type_) continue;
+      const int n = start + j;
+      const auto e = std::size_t(j);
+      Law::State state = contacts.state(e);
+      const Kinematics k = kinematics.get(e);
+      Loads contact_loads;
+      const Law::Event event = laws_[std::size_t(types[j])].step_in_place(state, k, contact_loads);
+      contacts.set_state(e, state);
+      loads.set(e, contact_loads);
+      if (event.occurred()) report_breakage(n, event, state);
+      else if (k.overlap < state.reference_overlap - gap_[std::size_t(n)])
+        switch_type(n, 0);  // the post-failure contact has opened by more than its gap: over
+    }
+  // Each sphere's torque (sphere_loads), vectorized; the forces are +-F.
+  double(*torque1)[column_stride] = batch_, (*torque2)[column_stride] = batch_ + 3;  // the gathered columns are spent
+  BONDLAW_VECTORIZE
+  for (int j = 0; j < count; ++j) {
+    Kinematics k;
+    k.normal = {k_column[0][j], k_column[1][j], k_column[2][j]};
+    k.overlap = k_column[3][j];
+    k.radius1 = k_column[13][j];
+    k.radius2 = k_column[14][j];
+    const Loads l{{l_column[0][j], l_column[1][j], l_column[2][j]}, {l_column[3][j], l_column[4][j], l_column[5][j]},
+                  0.0};
+    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(l, k);
+    torque1[0][j] = sphere.torque1.x;
+    torque1[1][j] = sphere.torque1.y;
+    torque1[2][j] = sphere.torque1.z;
+    torque2[0][j] = sphere.torque2.x;
+    torque2[1][j] = sphere.torque2.y;
+    torque2[2][j] = sphere.torque2.z;
+  }
+  double *f = atom->f[0], *torque = atom->torque[0];
+  const int nlocal = atom->nlocal;
+  const bool newton_bond = force->newton_bond;
+  for (int j = 0; j < count; ++j) {
+    if (types[j] <= 0) continue;
+    const int a = sphere1[j], b = sphere2[j];
+    if (newton_bond || a < nlocal)
+      for (int c = 0; c < 3; ++c) {
+        f[3 * a + c] -= l_column[c][j];
+        torque[3 * a + c] += torque1[c][j];
+      }
+    if (newton_bond || b < nlocal)
+      for (int c = 0; c < 3; ++c) {
+        f[3 * b + c] += l_column[c][j];
+        torque[3 * b + c] += torque2[c][j];
+      }
+  }
+  if (evflag)
+    for (int j = 0; j < count; ++j) {
+      if (types[j] <= 0) continue;
+      const auto e = std::size_t(j);
+      tally(sphere1[j], sphere2[j], -V{l_column[0][j], l_column[1][j], l_column[2][j]}, k_column[3][j],
+            contacts.state(e), contacts.bond(e));
+    }
+}
+
+void BondBondlaw::compute(int eflag, int vflag) {
+  ev_init(eflag, vflag);
+  if (neighbor->ncalls != loaded_build_) {
+    if (records_behind_)
+      fail_one(error, "bond_style bondlaw: the bond list was rebuilt before the bonds' state was stored "
+                      "(fix " + prune_fix_id_ + " missing?)");
+    load_bonds();
+  }
+  if (update->setupflag) {
+    compute_setup();
+    return;
+  }
+  const int nbondlist = neighbor->nbondlist;
+  for (int start = 0; start < nbondlist; start += block)
+    step_block(start, std::min(block, nbondlist - start), update->dt);
+  records_behind_ = nbondlist > 0;
+  const bigint step = update->ntimestep;
+  if (step == output->next_restart || step == output->next_dump_any) store_records();  // output reads the records
+  if (step % flush_every_ == 0 || step == update->laststep) flush_events();
 }
 
 // Gathers every rank's events to rank 0, which writes them sorted by (step, atom1, atom2). Collective.

@@ -4,7 +4,11 @@
 // 1 for serial bonds, breakage events gathered to one file. The unbonded
 // contact is LAMMPS's pair granular (integrations/lammps/README.md maps it to
 // Table 1). Per-bond state lives in a per-atom array of fix property/atom, so
-// it migrates with its atom across MPI ranks.
+// it migrates with its atom across MPI ranks. Between neighbour-list builds
+// the style steps its own structure-of-arrays copy of the bonds in bond-list
+// order (the library's batched path) and writes it back to the per-atom
+// records before atoms move (fix bondlaw/prune's pre_exchange), before
+// restart and dump output, and at the end of each run.
 //
 //   bond_style bondlaw [youngs Ep] [stiffness_ratio xi] [friction mu]
 //                      [contact_size beta_c] [crushing f_c] [crushed_fn f]
@@ -59,6 +63,10 @@ class BondBondlaw : public Bond {
   // builder would otherwise stop on a broken bond whose atoms drifted apart.
   void prune_broken_bonds();
 
+  // Writes the bond-list copy of the states back to the per-atom records
+  // (a no-op when they are current). Called before atoms migrate or sort.
+  void store_records();
+
  private:
   // Material of one bond type (bond_coeff), or the post-failure marker.
   struct TypeCoefficients {
@@ -77,13 +85,31 @@ class BondBondlaw : public Bond {
   };
   static constexpr int event_doubles = int(sizeof(Event) / sizeof(double));
 
+  using Loads = bondlaw::ContactLoads<double>;
+  using Kinematics = bondlaw::ContactKinematics<double>;
+  static constexpr int block = 128;  // bonds per batch: its columns fit in L1
+
   void allocate();
   void build_laws();
   void read_geometry();
   int slot_of(int atom, tagint partner) const;
   double *record_of(int atom, int slot);
-  void switch_type(int n, int i1, int slot1, int i2, int slot2, int new_type);
+  void switch_type(int n, int new_type);
   void flush_events();
+  // Sphere 1 of bond n: the atom with the smaller id, so that every rank and
+  // every copy of the bond (newton_bond off) computes the same numbers.
+  std::pair<int, int> spheres_of(int n) const;
+  Kinematics kinematics_of(int a, int b, double dt) const;
+  // Fills the bond-list copy from the records (bonds seen the first time are formed).
+  void load_bonds();
+  void compute_setup();
+  void step_block(int start, int count, double dt);
+  // Adds a bond's loads to its spheres a (sphere 1) and b.
+  void apply_loads(int a, int b, const bondlaw::SphereLoads<double> &sphere);
+  // The bond's elastic energy and virial, when asked for.
+  void tally(int a, int b, const bondlaw::Vec3<double> &force1, double overlap, const Law::State &state,
+             const Law::Bond &bond);
+  void report_breakage(int n, const Law::Event &event, const Law::State &after);
 
   bondlaw::ParticleParameters<double>::Values particle_{};
   double crushed_fn_ = 0.9;
@@ -98,16 +124,43 @@ class BondBondlaw : public Bond {
   int state_index_ = -1;                                                   // the per-atom array
   long pruned_ = 0;                                                        // bonds dropped since the last flush
   std::string fix_id_ = "BONDLAW_STATE", prune_fix_id_ = "BONDLAW_PRUNE";
+
+  // The bond-list copy, entry n for bondlist[n]; valid while the bond list is
+  // the one of neighbour build number loaded_build_.
+  bondlaw::ContactArrays<double> bonds_;
+  std::vector<int> slot1_, slot2_;  // the record's slot in atom 1's list, and in atom 2's (-1: not here)
+  std::vector<tagint> tag1_;        // atom 1's id: stores into the records check that atoms did not move
+  std::vector<int> sphere1_, sphere2_;  // spheres_of(n)
+  std::vector<double> gap_;         // Hb
+  bigint loaded_build_ = -1;
+  bool records_behind_ = false;     // steps taken since the records were last written
+  Law step_law_;                    // steps every intact bond (the materials enter make_bond only)
+  // One batch: the gathered spheres (branch x2 - x1, v1, v2, w1, w2, R1, R2;
+  // later the torques), the kinematics (KinematicsView's components), the
+  // loads (LoadsView's). Fixed columns: one base address for all; an odd number
+  // of cache lines apart, so that the streams do not alias in L1.
+  static constexpr int gathered_columns = 17, kinematics_columns = 15, load_columns = 7;
+  static constexpr int column_stride = block + 8;
+  alignas(64) double batch_[gathered_columns + kinematics_columns + load_columns][column_stride] = {};
+  std::uint8_t batch_flags_[block] = {};
 };
 
-// fix bondlaw/prune (added by bond_style bondlaw): calls prune_broken_bonds() before each neighbour build.
+// fix bondlaw/prune (added by bond_style bondlaw): store_records() before
+// atoms migrate and at the end of each run, prune_broken_bonds() before each
+// neighbour build. A fix that migrates atoms in its pre_exchange (fix
+// balance) must come after it: declare `fix BONDLAW_PRUNE all bondlaw/prune` first.
 class FixBondlawPrune : public Fix {
  public:
   FixBondlawPrune(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {}
   int setmask() override;
+  void init() override;
+  void setup_pre_exchange() override { pre_exchange(); }
+  void pre_exchange() override;
+  void min_pre_exchange() override { pre_exchange(); }
   void setup_pre_neighbor() override { pre_neighbor(); }
   void pre_neighbor() override;
   void min_pre_neighbor() override { pre_neighbor(); }
+  void post_run() override { pre_exchange(); }
 };
 
 }  // namespace LAMMPS_NS
