@@ -58,6 +58,9 @@ if(BONDLAW_BUILD_TESTS)
              COMMAND bash ${deck_dir}/tests/sample_ranks.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:make_sample>
                      ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_sample_ranks)
     set_tests_properties(lammps_sample_ranks PROPERTIES TIMEOUT 300)
+    add_test(NAME lammps_fix_order
+             COMMAND bash ${deck_dir}/tests/fix_order.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
+                     ${CMAKE_CURRENT_BINARY_DIR}/test_fix_order)
   else()
     message(STATUS "bondlaw: no mpirun found: skipping the LAMMPS MPI test")
   endif()
