@@ -281,7 +281,10 @@ void BondBondlaw::load_bonds() {
   const tagint *tag = atom->tag;
   const double *radius = atom->radius;
   const auto count = std::size_t(nbondlist);
-  bonds_.resize(count);
+  // Reallocated only when the list outgrows it (or shrinks to less than
+  // half): fresh storage every build costs page faults and zeroing (~0.5 us a bond).
+  if (count > bonds_.size() || 2 * count < bonds_.size()) bonds_.resize(count + count / 8 + block);
+  bond_count_ = count;
   slot1_.assign(count, -1);
   slot2_.assign(count, -1);
   tag1_.assign(count, 0);
@@ -294,7 +297,11 @@ void BondBondlaw::load_bonds() {
     const int type = bondlist[n][2], i1 = bondlist[n][0], i2 = bondlist[n][1];
     tag1_[e] = tag[i1];
     std::tie(sphere1_[e], sphere2_[e]) = spheres_of(n);
-    if (type <= 0) continue;  // switched off: a zero state, never written back
+    if (type <= 0) {  // switched off: a zero state, never written back
+      view.set_state(e, {});
+      view.set_bond(e, {});
+      continue;
+    }
     const int slot = slot_of(i1, tag[i2]);
     if (slot < 0)
       fail_one(error, "bond_style bondlaw: bond " + std::to_string(tag[i1]) + "-" + std::to_string(tag[i2]) +
@@ -344,11 +351,11 @@ void BondBondlaw::load_bonds() {
 void BondBondlaw::store_records() {
   if (!records_behind_) return;
   int **bondlist = neighbor->bondlist;
-  if (std::size_t(neighbor->nbondlist) != bonds_.size() || loaded_build_ != neighbor->ncalls)
+  if (std::size_t(neighbor->nbondlist) != bond_count_ || loaded_build_ != neighbor->ncalls)
     fail_one(error, "bond_style bondlaw: the bond list changed before the bonds' state was stored");
   const bondlaw::ContactView<double> view = bonds_.view();
   static_assert(offsetof(Record, state) == 0);  // the state leads the record; the constants stay as they are
-  for (std::size_t e = 0; e < bonds_.size(); ++e) {
+  for (std::size_t e = 0; e < bond_count_; ++e) {
     if (slot1_[e] < 0) continue;
     const int i1 = bondlist[e][0];
     if (i1 >= atom->nlocal || atom->tag[i1] != tag1_[e])

@@ -127,7 +127,8 @@ class BondBondlaw : public Bond {
 
   // The bond-list copy, entry n for bondlist[n]; valid while the bond list is
   // the one of neighbour build number loaded_build_.
-  bondlaw::ContactArrays<double> bonds_;
+  bondlaw::ContactArrays<double> bonds_;  // room for more than bond_count_
+  std::size_t bond_count_ = 0;
   std::vector<int> slot1_, slot2_;  // the record's slot in atom 1's list, and in atom 2's (-1: not here)
   std::vector<tagint> tag1_;        // atom 1's id: stores into the records check that atoms did not move
   std::vector<int> sphere1_, sphere2_;  // spheres_of(n)
