@@ -72,11 +72,15 @@ if(BONDLAW_BUILD_CUDA_TEST AND NOT BONDLAW_SANITIZE)
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
     enable_language(CUDA)
-    add_executable(test_cuda_step cuda/step_kernel.cu)
+    # cpu_batch.cpp: the CPU batched path the GPU is timed against, built by the host compiler.
+    add_executable(test_cuda_step cuda/step_kernel.cu cuda/cpu_batch.cpp)
     set_target_properties(test_cuda_step PROPERTIES CUDA_STANDARD 20 CUDA_ARCHITECTURES 90)
     # (CMake 3.25 does not know how to ask nvcc 13 for C++20, so say it here.)
-    target_compile_options(test_cuda_step PRIVATE -std=c++20 --expt-relaxed-constexpr -Werror=all-warnings)
+    target_compile_options(test_cuda_step PRIVATE
+                           $<$<COMPILE_LANGUAGE:CUDA>:-std=c++20 --expt-relaxed-constexpr -Werror=all-warnings>)
     target_link_libraries(test_cuda_step PRIVATE bondlaw::bondlaw)
+    set_source_files_properties(cuda/cpu_batch.cpp PROPERTIES COMPILE_OPTIONS
+                                "$<$<BOOL:${BONDLAW_HAVE_MARCH_NATIVE}>:-march=native>;-fno-math-errno;-Wall;-Wextra;-Wpedantic;$<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>")
     add_test(NAME cuda_step COMMAND test_cuda_step)
   else()
     message(STATUS "bondlaw: nvcc not found, CUDA compile test skipped")

@@ -1,77 +1,122 @@
 // Device compilation of the per-step code: a kernel steps an array of
-// contacts with ContactLaw::step_in_place. Built by nvcc when CUDA is found; where a
-// GPU is present the test also runs the kernel and compares it with the CPU
-// path, otherwise it reports that it only compiled.
-#include <bondlaw/contact.hpp>
-#include <bondlaw/kinematics.hpp>
-
+// contacts with ContactLaw::step_in_place. Built by nvcc when CUDA is found.
+// Where a GPU is present the test also runs the kernel, compares its loads
+// with the CPU's scalar step (4096 contacts, 100 steps), and reports contacts
+// per second against the CPU batched path on one core (2^20 contacts, 20
+// steps); otherwise it reports that it only compiled.
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
-using Law = bondlaw::ContactLaw<double>;
-// Namespace-scope aliases: nvcc 13's host pass mis-translates the nested
-// aliases (State) of a class template with a class-type template argument.
-using State = bondlaw::ContactState<double>;
-using Bond = bondlaw::BondConstants<double>;
+#include "scene.hpp"
 
-__global__ void step_contacts(Law law, State* states, const Bond* bonds,
-                              const bondlaw::ContactKinematics<double>* kinematics, bondlaw::ContactLoads<double>* loads,
+using namespace cuda_test;
+
+__global__ void step_contacts(Law law, State* states, const Bond* bonds, const Kinematics* kinematics, Loads* loads,
                               int count) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= count) return;
   law.step_in_place(states[i], bonds[i], kinematics[i], loads[i]);  // the CPU reference below uses step()
 }
 
+namespace {
+
+bool ok(cudaError_t status, const char* what) {
+  if (status == cudaSuccess) return true;
+  std::printf("CUDA error in %s: %s\n", what, cudaGetErrorString(status));
+  return false;
+}
+
+// A scene's arrays on the device.
+struct DeviceScene {
+  int count = 0;
+  State* states = nullptr;
+  Bond* bonds = nullptr;
+  Kinematics* kinematics = nullptr;
+  Loads* loads = nullptr;
+
+  DeviceScene() = default;
+  DeviceScene(const DeviceScene&) = delete;
+  DeviceScene& operator=(const DeviceScene&) = delete;
+  ~DeviceScene() {
+    cudaFree(states);
+    cudaFree(bonds);
+    cudaFree(kinematics);
+    cudaFree(loads);
+  }
+
+  bool upload(const Scene& s) {
+    count = int(s.states.size());
+    const std::size_t n = s.states.size();
+    return ok(cudaMalloc(&states, n * sizeof(State)), "cudaMalloc") &&
+           ok(cudaMalloc(&bonds, n * sizeof(Bond)), "cudaMalloc") &&
+           ok(cudaMalloc(&kinematics, n * sizeof(Kinematics)), "cudaMalloc") &&
+           ok(cudaMalloc(&loads, n * sizeof(Loads)), "cudaMalloc") &&
+           ok(cudaMemcpy(states, s.states.data(), n * sizeof(State), cudaMemcpyHostToDevice), "cudaMemcpy") &&
+           ok(cudaMemcpy(bonds, s.bonds.data(), n * sizeof(Bond), cudaMemcpyHostToDevice), "cudaMemcpy") &&
+           ok(cudaMemcpy(kinematics, s.kinematics.data(), n * sizeof(Kinematics), cudaMemcpyHostToDevice),
+              "cudaMemcpy");
+  }
+
+  // Launches `steps` steps of every contact (asynchronous).
+  bool launch(const Law& law, int steps) {
+    for (int s = 0; s < steps; ++s)
+      step_contacts<<<(count + 255) / 256, 256>>>(law, states, bonds, kinematics, loads, count);
+    return ok(cudaGetLastError(), "kernel launch");
+  }
+};
+
+}  // namespace
+
 int main() {
   const Law law;
-  const int n = 4096;
-  std::vector<State> states(n);
-  std::vector<Bond> bonds(n);
-  std::vector<bondlaw::ContactKinematics<double>> kin(n);
-  for (int i = 0; i < n; ++i) {
-    bonds[i] = law.make_bond(1e-4, 1e-4, 5.8e-5 * (0.5 + 0.5 * (i % 7) / 7.0), (i % 3 == 0) ? 1e-6 : 0.0);
-    states[i] = law.form_bond({}, bonds[i], (i % 3 == 0) ? -1e-6 : 0.0);
-    kin[i].normal = {0, 0, 1};
-    kin[i].overlap = (i % 3 == 0) ? -1e-6 : 1e-8 * (i % 5);
-    kin[i].contact_velocity = {1e-3 * (i % 11), -1e-3, 0};
-    kin[i].relative_angular_velocity = {1.0, 0.5 * (i % 4), 0.2};
-    kin[i].frame_rotation = {1e-9, 0, 2e-9};
-    kin[i].radius1 = kin[i].radius2 = 1e-4;
-    kin[i].dt = 1e-8;
-  }
   int devices = 0;
   if (cudaGetDeviceCount(&devices) != cudaSuccess || devices == 0) {
     std::printf("compiled for the device; no GPU here, kernel not run\n");
     return 0;
   }
-  State* d_states;
-  Bond* d_bonds;
-  bondlaw::ContactKinematics<double>* d_kin;
-  bondlaw::ContactLoads<double>* d_loads;
-  cudaMalloc(&d_states, n * sizeof(State));
-  cudaMalloc(&d_bonds, n * sizeof(Bond));
-  cudaMalloc(&d_kin, n * sizeof(kin[0]));
-  cudaMalloc(&d_loads, n * sizeof(bondlaw::ContactLoads<double>));
-  cudaMemcpy(d_states, states.data(), n * sizeof(State), cudaMemcpyHostToDevice);
-  cudaMemcpy(d_bonds, bonds.data(), n * sizeof(Bond), cudaMemcpyHostToDevice);
-  cudaMemcpy(d_kin, kin.data(), n * sizeof(kin[0]), cudaMemcpyHostToDevice);
-  const int steps = 100;
-  for (int s = 0; s < steps; ++s) step_contacts<<<(n + 255) / 256, 256>>>(law, d_states, d_bonds, d_kin, d_loads, n);
-  std::vector<bondlaw::ContactLoads<double>> gpu(n);
-  cudaMemcpy(gpu.data(), d_loads, n * sizeof(gpu[0]), cudaMemcpyDeviceToHost);
-  std::vector<bondlaw::ContactLoads<double>> cpu(n);
+  cudaDeviceProp properties{};
+  if (!ok(cudaGetDeviceProperties(&properties, 0), "cudaGetDeviceProperties")) return 1;
+
+  // Results: the GPU's loads against the CPU's scalar step.
+  const int n = 4096, steps = 100;
+  Scene scene = make_scene(law, n);
+  DeviceScene device;
+  if (!device.upload(scene) || !device.launch(law, steps) || !ok(cudaDeviceSynchronize(), "kernel")) return 1;
+  std::vector<Loads> gpu(static_cast<std::size_t>(n)), cpu(static_cast<std::size_t>(n));
+  if (!ok(cudaMemcpy(gpu.data(), device.loads, gpu.size() * sizeof(Loads), cudaMemcpyDeviceToHost), "cudaMemcpy"))
+    return 1;
   for (int s = 0; s < steps; ++s)
-    for (int i = 0; i < n; ++i) {
-      const auto r = law.step(states[i], bonds[i], kin[i]);
-      states[i] = r.state;
+    for (std::size_t i = 0; i < cpu.size(); ++i) {
+      const auto r = law.step(scene.states[i], scene.bonds[i], scene.kinematics[i]);
+      scene.states[i] = r.state;
       cpu[i] = r.loads;
     }
   double worst = 0;
-  for (int i = 0; i < n; ++i) {
-    const double scale = bondlaw::norm(cpu[i].force) + 1e-30;
-    worst = std::fmax(worst, bondlaw::norm(gpu[i].force - cpu[i].force) / scale);
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    worst = std::fmax(worst, bondlaw::norm(gpu[i].force - cpu[i].force) / (bondlaw::norm(cpu[i].force) + 1e-30));
+    worst = std::fmax(worst, bondlaw::norm(gpu[i].moment - cpu[i].moment) / (bondlaw::norm(cpu[i].moment) + 1e-30));
   }
-  std::printf("GPU vs CPU, %d contacts x %d steps: worst relative force difference %.3g\n", n, steps, worst);
+  std::printf("%s: GPU vs CPU, %d contacts x %d steps: worst relative difference of forces and moments %.3g\n",
+              properties.name, n, steps, worst);
+
+  // Speed: the kernel against the CPU's batched path.
+  const int timed_contacts = 1 << 20, timed_steps = 20;
+  DeviceScene timed;
+  if (!timed.upload(make_scene(law, timed_contacts)) || !timed.launch(law, 1) ||
+      !ok(cudaDeviceSynchronize(), "kernel"))
+    return 1;
+  cudaEvent_t begin{}, end{};
+  float milliseconds = 0;
+  if (!ok(cudaEventCreate(&begin), "cudaEventCreate") || !ok(cudaEventCreate(&end), "cudaEventCreate") ||
+      !ok(cudaEventRecord(begin), "cudaEventRecord") || !timed.launch(law, timed_steps) ||
+      !ok(cudaEventRecord(end), "cudaEventRecord") || !ok(cudaEventSynchronize(end), "kernel") ||
+      !ok(cudaEventElapsedTime(&milliseconds, begin, end), "cudaEventElapsedTime"))
+    return 1;
+  const double gpu_rate = double(timed_contacts) * timed_steps / (1e-3 * milliseconds);
+  const double cpu_rate = cpu_batch_contacts_per_second(timed_contacts, timed_steps);
+  std::printf("%d contacts x %d steps: GPU %.3g contacts/s (%.2f ns each), CPU batched path on one core %.3g "
+              "contacts/s (%.2f ns): GPU / CPU = %.1f\n",
+              timed_contacts, timed_steps, gpu_rate, 1e9 / gpu_rate, cpu_rate, 1e9 / cpu_rate, gpu_rate / cpu_rate);
   return worst < 1e-12 ? 0 : 1;
 }
