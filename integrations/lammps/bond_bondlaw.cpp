@@ -441,40 +441,28 @@ void BondBondlaw::compute_setup() {
   }
 }
 
-// Bonds [start, start + count) of the bond list, one step: the spheres
-// gathered, their kinematics (vectorized), the library's batched bond step,
-// the scalar post-failure contacts, each sphere's loads (vectorized), then
-// the loads added to the atoms in bond-list order.
+// Bonds [start, start + count) of the bond list, one step: the spheres'
+// kinematics (one vectorized loop that gathers the atoms' rows), the
+// library's batched bond step, the scalar post-failure contacts, each
+// sphere's torque (vectorized), then the loads added to the atoms in
+// bond-list order.
 void BondBondlaw::step_block(int start, int count, double dt) {
   int **bondlist = neighbor->bondlist;
   // LAMMPS's per-atom arrays are contiguous rows: index them from their first element.
   const double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0], *radius = atom->radius;
   int types[block];
   const int *sphere1 = &sphere1_[std::size_t(start)], *sphere2 = &sphere2_[std::size_t(start)];
-  double(*branch)[column_stride] = batch_, (*v1)[column_stride] = batch_ + 3, (*v2)[column_stride] = batch_ + 6,
-         (*w1)[column_stride] = batch_ + 9, (*w2)[column_stride] = batch_ + 12, *R1 = batch_[15], *R2 = batch_[16];
-  for (int j = 0; j < count; ++j) {
-    types[j] = bondlist[start + j][2];  // before breakage switches it
-    const std::size_t a = std::size_t(sphere1[j]), b = std::size_t(sphere2[j]);
-    for (std::size_t c = 0; c < 3; ++c) {
-      branch[c][j] = x[3 * b + c] - x[3 * a + c];
-      v1[c][j] = v[3 * a + c];
-      v2[c][j] = v[3 * b + c];
-      w1[c][j] = omega[3 * a + c];
-      w2[c][j] = omega[3 * b + c];
-    }
-    R1[j] = radius[a];
-    R2[j] = radius[b];
-  }
-  double(*k_column)[column_stride] = batch_ + gathered_columns;
+  for (int j = 0; j < count; ++j) types[j] = bondlist[start + j][2];  // before breakage switches it
+  double(*k_column)[column_stride] = batch_ + torque_columns;
+  // Gathers and kinematics in one vectorized loop (AVX-512 and AVX2 gather the atoms' rows).
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
+    const int a = sphere1[j], b = sphere2[j];
     // contact_kinematics with sphere 1 at the origin: the same branch vector, the same numbers.
-    const Kinematics k = bondlaw::contact_kinematics(V{}, V{v1[0][j], v1[1][j], v1[2][j]},
-                                                     V{w1[0][j], w1[1][j], w1[2][j]}, R1[j],
-                                                     V{branch[0][j], branch[1][j], branch[2][j]},
-                                                     V{v2[0][j], v2[1][j], v2[2][j]},
-                                                     V{w2[0][j], w2[1][j], w2[2][j]}, R2[j], dt);
+    const Kinematics k = bondlaw::contact_kinematics(
+        V{}, V{v[3 * a], v[3 * a + 1], v[3 * a + 2]}, V{omega[3 * a], omega[3 * a + 1], omega[3 * a + 2]}, radius[a],
+        V{x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]},
+        V{v[3 * b], v[3 * b + 1], v[3 * b + 2]}, V{omega[3 * b], omega[3 * b + 1], omega[3 * b + 2]}, radius[b], dt);
     const double values[15] = {k.normal.x, k.normal.y, k.normal.z, k.overlap,
                                k.contact_velocity.x, k.contact_velocity.y, k.contact_velocity.z,
                                k.relative_angular_velocity.x, k.relative_angular_velocity.y,
@@ -495,7 +483,7 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   kinematics.overlap = k_column[3];
   kinematics.radius1 = k_column[13];
   kinematics.radius2 = k_column[14];
-  double(*l_column)[column_stride] = batch_ + gathered_columns + kinematics_columns;
+  double(*l_column)[column_stride] = batch_ + torque_columns + kinematics_columns;
   bondlaw::LoadsView<double> loads;
   loads.size = std::size_t(count);
   for (int c = 0; c < 3; ++c) {
@@ -524,7 +512,7 @@ void BondBondlaw::step_block(int start, int count, double dt) {
         switch_type(n, 0);  // the post-failure contact has opened by more than its gap: over
     }
   // Each sphere's torque (sphere_loads), vectorized; the forces are +-F.
-  double(*torque1)[column_stride] = batch_, (*torque2)[column_stride] = batch_ + 3;  // the gathered columns are spent
+  double(*torque1)[column_stride] = batch_, (*torque2)[column_stride] = batch_ + 3;
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
     Kinematics k;
@@ -545,20 +533,37 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   double *f = atom->f[0], *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
   const bool newton_bond = force->newton_bond;
+  // Consecutive bonds of one sphere 1 (the bond list groups an atom's bonds)
+  // add up in registers first: one store per run, not a chain of
+  // store-to-load forwarding through f and torque.
+  int run_atom = -1;
+  double run_force[3] = {}, run_torque[3] = {};
+  const auto flush = [&] {
+    if (run_atom >= 0 && (newton_bond || run_atom < nlocal))
+      for (int c = 0; c < 3; ++c) {
+        f[3 * run_atom + c] += run_force[c];
+        torque[3 * run_atom + c] += run_torque[c];
+      }
+  };
   for (int j = 0; j < count; ++j) {
     if (types[j] <= 0) continue;
     const int a = sphere1[j], b = sphere2[j];
-    if (newton_bond || a < nlocal)
-      for (int c = 0; c < 3; ++c) {
-        f[3 * a + c] -= l_column[c][j];
-        torque[3 * a + c] += torque1[c][j];
-      }
+    if (a != run_atom) {
+      flush();
+      run_atom = a;
+      for (int c = 0; c < 3; ++c) run_force[c] = run_torque[c] = 0.0;
+    }
+    for (int c = 0; c < 3; ++c) {
+      run_force[c] -= l_column[c][j];
+      run_torque[c] += torque1[c][j];
+    }
     if (newton_bond || b < nlocal)
       for (int c = 0; c < 3; ++c) {
         f[3 * b + c] += l_column[c][j];
         torque[3 * b + c] += torque2[c][j];
       }
   }
+  flush();
   if (evflag)
     for (int j = 0; j < count; ++j) {
       if (types[j] <= 0) continue;

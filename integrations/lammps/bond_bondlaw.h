@@ -136,13 +136,13 @@ class BondBondlaw : public Bond {
   bigint loaded_build_ = -1;
   bool records_behind_ = false;     // steps taken since the records were last written
   Law step_law_;                    // steps every intact bond (the materials enter make_bond only)
-  // One batch: the gathered spheres (branch x2 - x1, v1, v2, w1, w2, R1, R2;
-  // later the torques), the kinematics (KinematicsView's components), the
-  // loads (LoadsView's). Fixed columns: one base address for all; an odd number
-  // of cache lines apart, so that the streams do not alias in L1.
-  static constexpr int gathered_columns = 17, kinematics_columns = 15, load_columns = 7;
+  // One batch: the torques on spheres 1 and 2, the kinematics
+  // (KinematicsView's components), the loads (LoadsView's). Fixed columns: one
+  // base address for all; an odd number of cache lines apart, so that the
+  // streams do not alias in L1.
+  static constexpr int torque_columns = 6, kinematics_columns = 15, load_columns = 7;
   static constexpr int column_stride = block + 8;
-  alignas(64) double batch_[gathered_columns + kinematics_columns + load_columns][column_stride] = {};
+  alignas(64) double batch_[torque_columns + kinematics_columns + load_columns][column_stride] = {};
   std::uint8_t batch_flags_[block] = {};
 };
 
