@@ -16,7 +16,7 @@ target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARN
 # The bond style's own code generation (LAMMPS itself is Debian's baseline
 # build). native: this machine's vector units, where the batched bond step
 # vectorizes (the driver is built where it runs); empty: the compiler's default
-# (x86-64 baseline, where GCC leaves the batch scalar: ~2.5x slower per bond).
+# (x86-64 baseline, where GCC leaves the batch scalar: ~2x slower per bond).
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
 if(BONDLAW_HAVE_MARCH_NATIVE)
