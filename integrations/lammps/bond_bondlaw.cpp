@@ -523,12 +523,9 @@ void BondBondlaw::step_block(int start, int count, double dt) {
     const Loads l{{l_column[0][j], l_column[1][j], l_column[2][j]}, {l_column[3][j], l_column[4][j], l_column[5][j]},
                   0.0};
     const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(l, k);
-    torque1[0][j] = sphere.torque1.x;
-    torque1[1][j] = sphere.torque1.y;
-    torque1[2][j] = sphere.torque1.z;
-    torque2[0][j] = sphere.torque2.x;
-    torque2[1][j] = sphere.torque2.y;
-    torque2[2][j] = sphere.torque2.z;
+    const auto e = std::size_t(j);
+    bondlaw::detail::store3(torque1[0], torque1[1], torque1[2], e, sphere.torque1);
+    bondlaw::detail::store3(torque2[0], torque2[1], torque2[2], e, sphere.torque2);
   }
   double *f = atom->f[0], *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
