@@ -498,7 +498,7 @@ void BondBondlaw::step_block(int start, int count, double dt) {
                             });
   if (post_failure_type_ > 0)
     for (int j = 0; j < count; ++j) {
-      if (types[j] != post_failure_type_) continue;
+      if (types[j] <= 0 || !coefficients_[std::size_t(types[j])].post_failure) continue;
       const int n = start + j;
       const auto e = std::size_t(j);
       Law::State state = contacts.state(e);
