@@ -129,8 +129,10 @@ class BondBondlaw : public Bond {
   // the one of neighbour build number loaded_build_.
   bondlaw::ContactArrays<double> bonds_;  // room for more than bond_count_
   std::size_t bond_count_ = 0;
-  std::vector<int> slot1_, slot2_;  // the record's slot in atom 1's list, and in atom 2's (-1: not here)
-  std::vector<tagint> tag1_;        // atom 1's id: stores into the records check that atoms did not move
+  // The record's slot in the bond arrays of bondlist[n][0] (its owner) and of
+  // bondlist[n][1] (newton_bond off with both atoms here; else -1).
+  std::vector<int> slot1_, slot2_;
+  std::vector<tagint> tag1_;  // bondlist[n][0]'s id: stores into the records check that atoms did not move
   std::vector<int> sphere1_, sphere2_;  // spheres_of(n)
   std::vector<double> gap_;         // Hb
   bigint loaded_build_ = -1;
