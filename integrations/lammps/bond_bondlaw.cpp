@@ -315,7 +315,7 @@ void BondBondlaw::load_bonds() {
     if (r.formed == 0.0) {  // first sight: the bond's constants from geometry and material
       if (coefficients_[std::size_t(type)].post_failure)
         fail_one(error, "bond_style bondlaw: a post_failure bond type needs a broken bond");
-      const auto [a, b] = spheres_of(n);
+      const int a = sphere1_[e], b = sphere2_[e];
       const Kinematics k = kinematics_of(a, b, 0.0);
       const auto found = geometry_.find(pair_key(tag[a], tag[b]));
       double Db = 0, Hb = 0;
@@ -413,7 +413,7 @@ void BondBondlaw::report_breakage(int n, const Law::Event &event, const Law::Sta
   switch_type(n, offset ? post_failure_type_ : 0);
   // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
   const int i1 = neighbor->bondlist[n][0], i2 = neighbor->bondlist[n][1];
-  const auto [a, b] = spheres_of(n);
+  const int a = sphere1_[std::size_t(n)], b = sphere2_[std::size_t(n)];
   if (force->newton_bond || i2 < atom->nlocal || a == i1) {
     const auto &d = event.diagnostics;
     pending_.push_back({double(update->ntimestep), double(atom->tag[a]), double(atom->tag[b]), double(event.mode),
@@ -427,7 +427,7 @@ void BondBondlaw::compute_setup() {
   for (int n = 0; n < neighbor->nbondlist; ++n) {
     const int type = neighbor->bondlist[n][2];
     if (type <= 0) continue;
-    const auto [a, b] = spheres_of(n);
+    const int a = sphere1_[std::size_t(n)], b = sphere2_[std::size_t(n)];
     const Kinematics k = kinematics_of(a, b, 0.0);
     Law::State state = view.state(std::size_t(n));
     const Law::Bond bond = view.bond(std::size_t(n));

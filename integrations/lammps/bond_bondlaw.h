@@ -97,7 +97,8 @@ class BondBondlaw : public Bond {
   void switch_type(int n, int new_type);
   void flush_events();
   // Sphere 1 of bond n: the atom with the smaller id, so that every rank and
-  // every copy of the bond (newton_bond off) computes the same numbers.
+  // every copy of the bond (newton_bond off) computes the same numbers. Kept
+  // per bond in sphere1_, sphere2_ when the bond-list copy is loaded.
   std::pair<int, int> spheres_of(int n) const;
   Kinematics kinematics_of(int a, int b, double dt) const;
   // Fills the bond-list copy from the records (bonds seen the first time are formed).
@@ -133,7 +134,7 @@ class BondBondlaw : public Bond {
   // bondlist[n][1] (newton_bond off with both atoms here; else -1).
   std::vector<int> slot1_, slot2_;
   std::vector<tagint> tag1_;  // bondlist[n][0]'s id: stores into the records check that atoms did not move
-  std::vector<int> sphere1_, sphere2_;  // spheres_of(n)
+  std::vector<int> sphere1_, sphere2_;  // spheres_of(n), read by every use after the load
   std::vector<double> gap_;         // Hb
   bigint loaded_build_ = -1;
   bool records_behind_ = false;     // steps taken since the records were last written
