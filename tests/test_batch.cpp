@@ -113,9 +113,22 @@ void compare_paths() {
     const auto& b = states[i];
     INFO("contact ", i);
     CHECK(close_enough(a.shear_force, b.shear_force, bondlaw::norm(b.shear_force) + T(1e-30)));
+    if constexpr (F.rolling)
+      CHECK(close_enough(a.rolling_moment, b.rolling_moment, bondlaw::norm(b.rolling_moment) + T(1e-30)));
+    if constexpr (F.twisting)
+      CHECK(std::abs(a.twisting_moment - b.twisting_moment) <=
+            BONDLAW_TEST_BATCH_EPS * test::eps<T> * (std::abs(b.twisting_moment) + T(1e-30)));
     if constexpr (F.bonds) {
       CHECK(a.bond == b.bond);
+      CHECK(a.reference_overlap == b.reference_overlap);
       CHECK(close_enough(a.bond_shear_force, b.bond_shear_force, bondlaw::norm(b.bond_shear_force) + T(1e-30)));
+      if constexpr (F.rolling)
+        CHECK(close_enough(a.bond_rolling_moment, b.bond_rolling_moment,
+                           bondlaw::norm(b.bond_rolling_moment) + T(1e-30)));
+    }
+    if constexpr (F.modification2) {
+      CHECK(a.initial_contact_radius == b.initial_contact_radius);
+      CHECK(std::abs(a.slip - b.slip) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * (std::abs(b.slip) + T(1e-30)));
     }
   }
   MESSAGE("breakages scalar ", scalar_breaks, " batched ", batch_breaks, "; contact-steps sent to pass 2: ", flagged);

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -68,7 +70,7 @@ BONDLAW_INLINE Vec3<T> limit_magnitude_select(const Vec3<T>& v, T limit) noexcep
 // restrict on locals too; Clang only on parameters). WithUnbonded false: the
 // bond's share only (step_bond), the unbonded arrays are not touched.
 template <bool WithUnbonded, class T, Features F, class Shrink>
-BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
+BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING std::size_t step_batch_pass1_arrays(
     const ContactLaw<T, F, Shrink>& law, const std::size_t n, const T dt,
     [[maybe_unused]] T* __restrict c_shear_force0,
     [[maybe_unused]] T* __restrict c_shear_force1,
@@ -151,8 +153,11 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
     if constexpr (bin_from_bits) return FailureFit<T>::wide_bin_of(fn_in_range);
     else return FailureFit<T>::template bin_of<BinIndex>(fn_in_range);
   };
-  constexpr std::size_t block = 256;
+  // 512 contacts a block: at 256 the loop ran ~0.5-1 ns per contact slower
+  // out of cache (GCC; docs/performance.md); the three scratch blocks stay in L1.
+  constexpr std::size_t block = 512;
   alignas(64) Lane lane_state[block], lane_breakable[block], lane_check[block];
+  std::size_t flagged = 0;  // pass 2 has nothing to look for if this stays 0
   for (std::size_t start = 0; start < n; start += block) {
     const std::size_t stop = std::min(n, start + block);
     if constexpr (F.bonds)
@@ -298,7 +303,7 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
         detail::store3(c_shear_force0, c_shear_force1, c_shear_force2, i, detail::select(advance_unbonded, Fs_p, Fs_old));
         if constexpr (F.rolling) detail::store3(c_rolling_moment0, c_rolling_moment1, c_rolling_moment2, i, detail::select(advance_unbonded, Mr_p, Mr_old));
         if constexpr (F.twisting) c_twisting_moment[i] = advance_unbonded ? Mt_p : Mt_old;
-        if constexpr (F.modification2) c_slip[i] = advance_unbonded ? slip_new : slip_old;
+        if constexpr (F.modification2 && (F.rolling || F.twisting)) c_slip[i] = advance_unbonded ? slip_new : slip_old;
       }
       Vec3<T> moment{};
       if constexpr (F.rolling) moment = Mr;
@@ -309,14 +314,18 @@ BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING void step_batch_pass1_arrays(
       if constexpr (F.bonds) lane_check[i - start] = must_check ? 1 : 0;
     }
     if constexpr (F.bonds)  // without bonds nothing is ever flagged: flags stay untouched
-      for (std::size_t i = start; i < stop; ++i) flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
+      for (std::size_t i = start; i < stop; ++i) {
+        flag[i] = static_cast<std::uint8_t>(lane_check[i - start]);
+        flagged += static_cast<std::size_t>(lane_check[i - start]);
+      }
   }
+  return flagged;
 }
 
 template <bool WithUnbonded, class T, Features F, class Shrink>
-BONDLAW_INLINE void step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
+BONDLAW_INLINE std::size_t step_batch_pass1(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
                                      const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags) noexcept {
-  step_batch_pass1_arrays<WithUnbonded>(
+  return step_batch_pass1_arrays<WithUnbonded>(
       law, c.size, k.dt,
       c.shear_force[0],
       c.shear_force[1],
@@ -375,17 +384,25 @@ template <bool WithUnbonded, class T, Features F, class Shrink, class OnBreakage
 std::size_t step_batch_passes(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
                               const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
                               OnBreakage& on_breakage) noexcept {
-  step_batch_pass1<WithUnbonded>(law, c, k, out, flags);
-  std::size_t flagged = 0;
+  const std::size_t flagged = step_batch_pass1<WithUnbonded>(law, c, k, out, flags);
   if constexpr (F.bonds) {
-    for (std::size_t i = 0; i < c.size; ++i) {
-      if (!flags[i]) continue;
-      ++flagged;
-      const ContactState<T, F> before = c.state(i);
-      const auto r = WithUnbonded ? law.step(before, c.bond(i), k.get(i)) : law.step_bond(before, c.bond(i), k.get(i));
-      c.set_state(i, r.state);
-      out.set(i, r.loads);
-      if (r.event.occurred()) on_breakage(i, r.event);
+    // Eight flags at a time: most words are all zero.
+    std::size_t left = flagged;
+    for (std::size_t word = 0; left != 0 && word < c.size; word += 8) {
+      std::uint64_t any = 0;
+      if (word + 8 <= c.size) std::memcpy(&any, flags + word, 8);
+      else any = 1;
+      if (any == 0) continue;
+      for (std::size_t i = word; i < std::min(c.size, word + 8); ++i) {
+        if (!flags[i]) continue;
+        --left;
+        const ContactState<T, F> before = c.state(i);
+        const auto r =
+            WithUnbonded ? law.step(before, c.bond(i), k.get(i)) : law.step_bond(before, c.bond(i), k.get(i));
+        c.set_state(i, r.state);
+        out.set(i, r.loads);
+        if (r.event.occurred()) on_breakage(i, r.event);
+      }
     }
   }
   return flagged;
