@@ -26,8 +26,12 @@ namespace {
 #endif
 
 template <class T>
-T close_enough(const Vec3<T>& a, const Vec3<T>& b, T scale) {
+bool close_enough(const Vec3<T>& a, const Vec3<T>& b, T scale) {
   return bondlaw::norm(a - b) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * scale;
+}
+template <class T>
+bool close_enough(T a, T b, T scale) {
+  return std::abs(a - b) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * scale;
 }
 
 // BondOnly: step_batch_bonds against step_bond, with an unbonded history
@@ -116,8 +120,7 @@ void compare_paths() {
     if constexpr (F.rolling)
       CHECK(close_enough(a.rolling_moment, b.rolling_moment, bondlaw::norm(b.rolling_moment) + T(1e-30)));
     if constexpr (F.twisting)
-      CHECK(std::abs(a.twisting_moment - b.twisting_moment) <=
-            BONDLAW_TEST_BATCH_EPS * test::eps<T> * (std::abs(b.twisting_moment) + T(1e-30)));
+      CHECK(close_enough(a.twisting_moment, b.twisting_moment, std::abs(b.twisting_moment) + T(1e-30)));
     if constexpr (F.bonds) {
       CHECK(a.bond == b.bond);
       CHECK(a.reference_overlap == b.reference_overlap);
@@ -128,7 +131,7 @@ void compare_paths() {
     }
     if constexpr (F.modification2) {
       CHECK(a.initial_contact_radius == b.initial_contact_radius);
-      CHECK(std::abs(a.slip - b.slip) <= BONDLAW_TEST_BATCH_EPS * test::eps<T> * (std::abs(b.slip) + T(1e-30)));
+      CHECK(close_enough(a.slip, b.slip, std::abs(b.slip) + T(1e-30)));
     }
   }
   MESSAGE("breakages scalar ", scalar_breaks, " batched ", batch_breaks, "; contact-steps sent to pass 2: ", flagged);
