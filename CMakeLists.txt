@@ -69,3 +69,15 @@ endif()
 if(BONDLAW_BUILD_LAMMPS AND NOT BONDLAW_SANITIZE)
   add_subdirectory(integrations/lammps)
 endif()
+# The programs' command lines and outputs as a user meets them (after every
+# subdirectory: make_sample comes with the LAMMPS integration).
+if(BONDLAW_BUILD_TESTS AND BONDLAW_BUILD_EXAMPLES)
+  set(bondlaw_make_sample "")
+  if(TARGET make_sample)
+    set(bondlaw_make_sample $<TARGET_FILE:make_sample>)
+  endif()
+  add_test(NAME program_command_lines
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/command_lines.sh $<TARGET_FILE:bonded_pair>
+                   $<TARGET_FILE:cemented_triaxial> $<TARGET_FILE:bond_properties> ${bondlaw_make_sample}
+                   ${PROJECT_BINARY_DIR}/test_command_lines)
+endif()

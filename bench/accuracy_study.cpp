@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/options.hpp"
+#include "cli/output.hpp"
 #include "dem/pair.hpp"
 
 namespace {
@@ -210,19 +212,16 @@ struct FeatureTag {
 template <class T>
 const char* name() { return sizeof(T) == 8 ? "double" : "float"; }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : ".";
-  std::FILE* csv = std::fopen((dir + "/accuracy.csv").c_str(), "w");
-  if (!csv) return 1;
-  std::fprintf(csv, "problem,scalar,features,dt_fraction,relative_error,ns_per_contact_step,total_seconds\n");
+int study(const std::string& dir) {
+  cli::require_writable_directory(dir);
+  cli::OutputFile csv(dir + "/accuracy.csv");
+  csv.print("problem,scalar,features,dt_fraction,relative_error,ns_per_contact_step,total_seconds\n");
   std::printf("| problem | scalar | features | dt/dt_crit | relative error | ns per contact-step | total s |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   const auto report = [&](const char* problem, const char* scalar, const char* features, double fraction, Outcome o) {
     const double ns = 1e9 * o.seconds / o.contact_steps;
     std::printf("| %s | %s | %s | %.2f | %.2e | %.1f | %.3f |\n", problem, scalar, features, fraction, o.error, ns, o.seconds);
-    std::fprintf(csv, "%s,%s,%s,%.2f,%.6e,%.3f,%.6f\n", problem, scalar, features, fraction, o.error, ns, o.seconds);
+    csv.print("%s,%s,%s,%.2f,%.6e,%.3f,%.6f\n", problem, scalar, features, fraction, o.error, ns, o.seconds);
   };
   const auto all = [&](auto scalar_tag, auto features_tag, const char* features) {
     using T = decltype(scalar_tag);
@@ -239,6 +238,19 @@ int main(int argc, char** argv) {
   all(float{}, FeatureTag<bondlaw::full_model>{}, "full");
   all(double{}, FeatureTag<reduced>{}, "reduced");
   all(float{}, FeatureTag<reduced>{}, "reduced");
-  std::fclose(csv);
+  csv.close();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::run_program("accuracy_study", [&] {
+    std::string dir = ".";
+    cli::OptionParser p("accuracy_study",
+                        "Error against run time of the law on four problems (docs/accuracy.md); writes "
+                        "DIR/accuracy.csv and prints the table.");
+    p.positional("DIR", dir, "output directory (default: .)", false);
+    return p.parse(argc, argv) ? study(dir) : 0;
+  });
 }

@@ -1,13 +1,14 @@
 // Steps one benchmark scene a given number of times, for instruction counts
 // under valgrind --tool=callgrind (repeatable where timings are not):
-//   step_instructions CASE FEATURES SCALAR CONTACTS SWEEPS
+//   step_instructions --case CASE --features FEATURES --scalar SCALAR --contacts N --sweeps N
 // CASE: unbonded_sliding | parallel_intact | serial_intact; FEATURES: full | minimal | unbonded_only |
 // bond_share (the full model's step_bond_in_place, the bond's share only);
 // SCALAR: double | float. Instructions per contact-step = (Ir(SWEEPS) - Ir(0)) / (CONTACTS * SWEEPS).
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
+#include "cli/options.hpp"
+#include "cli/output.hpp"
 #include "scenes.hpp"
 
 namespace {
@@ -40,16 +41,26 @@ int dispatch(scenes::Case c, const std::string& features, std::size_t contacts, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 6) {
-    std::fprintf(stderr, "usage: %s CASE FEATURES SCALAR CONTACTS SWEEPS\n", argv[0]);
-    return 2;
-  }
-  const std::string name = argv[1];
-  const scenes::Case c = name == "unbonded_sliding" ? scenes::Case::unbonded_sliding
-                         : name == "parallel_intact" ? scenes::Case::parallel_intact
-                                                     : scenes::Case::serial_intact;
-  const std::size_t contacts = std::strtoul(argv[4], nullptr, 10);
-  const int sweeps = std::atoi(argv[5]);
-  return std::string(argv[3]) == "float" ? dispatch<float>(c, argv[2], contacts, sweeps)
-                                         : dispatch<double>(c, argv[2], contacts, sweeps);
+  return cli::run_program("step_instructions", [&] {
+    std::string name, features, scalar = "double";
+    long long contacts = 0, sweeps = 0;
+    cli::OptionParser p("step_instructions",
+                        "Steps a benchmark scene SWEEPS times (for valgrind --tool=callgrind); instructions per "
+                        "contact-step = (Ir(SWEEPS) - Ir(0)) / (CONTACTS SWEEPS).");
+    p.choice("--case", name, "scene", {"unbonded_sliding", "parallel_intact", "serial_intact"})
+        .choice("--features", features, "feature set (bond_share: full model, the bond's share only)",
+                {"full", "minimal", "unbonded_only", "bond_share"})
+        .choice("--scalar", scalar, "number type", {"double", "float"})
+        .integer("--contacts", contacts, "", "contacts in the scene", 1LL, 100000000LL)
+        .integer("--sweeps", sweeps, "", "sweeps over the scene", 0LL, 1000000LL);
+    if (!p.parse(argc, argv)) return 0;
+    if (name.empty() || features.empty() || contacts == 0) throw cli::UsageError("--case, --features and --contacts are required");
+    const scenes::Case c = name == "unbonded_sliding" ? scenes::Case::unbonded_sliding
+                           : name == "parallel_intact" ? scenes::Case::parallel_intact
+                                                       : scenes::Case::serial_intact;
+    const int status = scalar == "float" ? dispatch<float>(c, features, std::size_t(contacts), int(sweeps))
+                                         : dispatch<double>(c, features, std::size_t(contacts), int(sweeps));
+    if (status == 2) throw cli::UsageError("--features " + features + " has no " + name + " scene");
+    return status;
+  });
 }

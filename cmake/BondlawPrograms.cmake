@@ -1,9 +1,12 @@
 # Helpers for the project's own programs and the tests that run them.
 
-# An executable of the project: bondlaw plus the project's warning/sanitizer flags.
+# An executable of the project: bondlaw plus the project's warning/sanitizer
+# flags; it includes the shared program helpers as "cli/options.hpp",
+# "cli/output.hpp" and the reference integrator as "dem/dem.hpp".
 function(bondlaw_program name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endfunction()
 
 # A test that runs `program` and passes when its output matches `regex`.

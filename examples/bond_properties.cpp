@@ -2,12 +2,12 @@
 // (Section 4.1) for one pair of equal spheres: a parallel bond (Hb = 0) and a
 // serial bond (Hb = 0.05 Db).
 //
-// Usage: bond_properties [--radius R] [--beta-b B]
+// Usage: bond_properties [--radius R] [--beta-b B]   (--help: ranges and defaults)
 #include <bondlaw/bondlaw.hpp>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <exception>
+
+#include "cli/options.hpp"
+#include "cli/output.hpp"
 
 namespace {
 
@@ -29,18 +29,7 @@ void print_bond(const char* title, const bondlaw::BondProperties<double>& b, con
   std::printf("  bond volume = %.6g m^3\n", bondlaw::bond_volume(b.Db, b.Hb, b.n * b.Db));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  double radius = 1e-4, beta_b = 0.29;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--radius")) radius = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--beta-b")) beta_b = std::atof(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: %s [--radius R] [--beta-b B]\n", argv[0]);
-      return 2;
-    }
-  }
+int print_constants(double radius, double beta_b) {
   const bondlaw::ParticleParameters<double> particle;  // Section 4.1 defaults
   const bondlaw::BondMaterial<double> material;
   const bondlaw::FailureFit<double> fit;
@@ -65,7 +54,18 @@ int main(int argc, char** argv) try {
   print_bond("parallel bond", bondlaw::make_bond_properties(radius, radius, Db, 0.0, material, fit), fit);
   print_bond("serial bond", bondlaw::make_bond_properties(radius, radius, Db, 0.05 * Db, material, fit), fit);
   return 0;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "error: %s\n", e.what());
-  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::run_program("bond_properties", [&] {
+    double radius = 1e-4, beta_b = 0.29;
+    cli::OptionParser p("bond_properties",
+                        "Prints the Table 1 and Table 2 constants of the paper's basic parameter set for a pair of "
+                        "equal spheres.");
+    p.real("--radius", radius, "m", "sphere radius R", cli::positive())
+        .real("--beta-b", beta_b, "", "bond size ratio beta_b = Db/Ds (Eq. 15)", cli::open_closed(0, 1));
+    return p.parse(argc, argv) ? print_constants(radius, beta_b) : 0;
+  });
 }

@@ -3,9 +3,7 @@
 // Section 3 procedure at a target bond content, compressed to the confining
 // stress and sheared in triaxial compression at constant lateral stress.
 //
-// cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] [--eb-over-ep X]
-//                   [--sigma-c S] [--sigma-t S] [--m0 M] [--w W] [--seed S] [--strain E]
-//                   [--shear-steps N] [--out DIR] [--profile-steps N]
+// cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] ... (--help lists them all)
 //
 // Writes DIR/triaxial_<content>.csv (axial strain, q, volumetric strain,
 // broken bond fraction) and DIR/breakage_<content>.csv (mode, fn, fs2, fr2,
@@ -15,13 +13,13 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cli/options.hpp"
+#include "cli/output.hpp"
 #include "dem/dem.hpp"
-#include "dem/options.hpp"
 #include "dem/sample.hpp"
 
 namespace {
@@ -31,7 +29,7 @@ using dem::Sphere;
 using dem::V;
 
 struct Options {
-  int spheres = 500;
+  long spheres = 500;
   std::vector<double> contents{0, 1, 3};  // bond volume content Vb/Vs [%]
   double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
   unsigned seed = 1;
@@ -40,29 +38,29 @@ struct Options {
   std::string out = ".";
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  dem::parse_option_pairs(argc, argv, [&o](const std::string& a, const std::string& v) {
-    if (a == "--spheres") o.spheres = std::stoi(v);
-    else if (a == "--contents") {
-      o.contents.clear();
-      std::stringstream ss(v);
-      for (std::string item; std::getline(ss, item, ',');) o.contents.push_back(std::stod(item));
-    } else if (a == "--confining") o.confining = std::stod(v);
-    else if (a == "--eb-over-ep") o.eb_over_ep = std::stod(v);
-    else if (a == "--sigma-c") o.sigma_c = std::stod(v);
-    else if (a == "--sigma-t") o.sigma_t = std::stod(v);
-    else if (a == "--m0") o.m0 = std::stod(v);
-    else if (a == "--w") o.w = std::stod(v);
-    else if (a == "--seed") o.seed = unsigned(std::stoul(v));
-    else if (a == "--strain") o.strain = std::stod(v);
-    else if (a == "--shear-steps") o.shear_steps = std::stol(v);
-    else if (a == "--out") o.out = v;
-    else if (a == "--profile-steps") o.profile_steps = std::stol(v);
-    else return false;
-    return true;
-  });
-  return o;
+// Returns false after --help.
+bool parse(int argc, char** argv, Options& o) {
+  cli::OptionParser p("cemented_triaxial",
+                      "Section 4 of the paper at laptop scale: a packing in six frictionless walls, cemented at each "
+                      "bond content,\ncompressed to the confining stress and sheared in drained triaxial "
+                      "compression. Writes DIR/triaxial_<content>.csv\nand DIR/breakage_<content>.csv, prints the "
+                      "peak deviator stress of each content.");
+  p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
+      .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
+      .real("--confining", o.confining, "Pa", "confining stress", cli::open_closed(0, 1e9))
+      .real("--eb-over-ep", o.eb_over_ep, "", "bond to particle Young's modulus ratio Eb/Ep", cli::positive())
+      .real("--sigma-c", o.sigma_c, "Pa", "bond compressive strength", cli::positive())
+      .real("--sigma-t", o.sigma_t, "Pa", "bond tensile strength", cli::positive())
+      .real("--m0", o.m0, "", "largest bond slenderness Hb/Db bonded (Section 3)", cli::closed(0, 10))
+      .real("--w", o.w, "", "half-width of the beta_b distribution (Eq. 16)", cli::closed_open(0, 1))
+      .integer("--seed", o.seed, "", "random seed of the packing and the bond sizes", 0U, 4294967295U)
+      .real("--strain", o.strain, "", "axial strain of the shear stage (ln of the height ratio)",
+            cli::open_closed(0, 0.9))
+      .integer("--shear-steps", o.shear_steps, "", "time steps of the shear stage", 1L, 1000000000L)
+      .path("--out", o.out, "output directory (created if missing)")
+      .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
+               0L, 1000000000L);
+  return p.parse(argc, argv);
 }
 
 using dem::pi;
@@ -129,6 +127,10 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
     }
     const double beta_0 = 0.5 * (lo + hi);
     const double achieved = cement.apply(s, beta_0, o.w, o.m0, true) * 100;
+    if (std::abs(achieved - content) > 0.02 * content)
+      throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
+                               cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
+                               cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(beta_0) + ")");
     std::printf("  bond content %.2f %%: beta_0 = %.3f (paper: 0.29 for 1 %%, 0.387 for 3 %%), %zu bonds\n", achieved,
                 beta_0, s.bonds.size());
   } else {
@@ -140,9 +142,9 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
-  std::FILE* f = std::fopen((o.out + "/triaxial_" + tag + ".csv").c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write in " + o.out);
-  std::fprintf(f, "axial_strain,q_kPa,volumetric_strain,broken_bond_fraction\n");
+  cli::OutputFile curve(o.out + "/triaxial_" + tag + ".csv");
+  curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction\n");
+  const long progress_every = std::max(1L, o.shear_steps / 5);
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i <= o.shear_steps; ++i) {
@@ -158,24 +160,25 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
       const double q = s.wall_stress(2) - 0.5 * (s.wall_stress(0) + s.wall_stress(1));
       const double ev = (V0 - s.volume()) / V0;
       const double broken = s.bonds.empty() ? 0.0 : 1.0 - double(s.intact_bonds()) / double(bonds0);
-      std::fprintf(f, "%.6f,%.4f,%.6f,%.5f\n", ea, q / 1e3, ev, broken);
+      curve.print("%.6f,%.4f,%.6f,%.5f\n", ea, q / 1e3, ev, broken);
       c.peak_q = std::max(c.peak_q, q);
       if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
       c.residual_q = q;
     }
-    if (i > 0 && i % (o.shear_steps / 5) == 0) {
+    if (i > 0 && i % progress_every == 0) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf("    strain %.1f %%, %.0f steps/s, %.0f s left\n", 100 * s.axial_strain_now, double(i) / elapsed,
                   elapsed * double(o.shear_steps - i) / double(i));
     }
   }
-  std::fclose(f);
-  f = std::fopen((o.out + "/breakage_" + tag + ".csv").c_str(), "w");
-  std::fprintf(f, "mode,type,fn,fs2,fr2,ft2,axial_strain\n");
+  curve.close();
+  cli::OutputFile breakage(o.out + "/breakage_" + tag + ".csv");
+  breakage.print("mode,type,fn,fs2,fr2,ft2,axial_strain\n");
   for (const auto& e : s.breakages)
-    std::fprintf(f, "%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f\n", bondlaw::to_string(e.mode),
-                 e.type == bondlaw::BondType::serial ? "serial" : "parallel", e.fn, e.fs2, e.fr2, e.ft2, e.axial_strain);
-  std::fclose(f);
+    breakage.print("%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f\n", bondlaw::to_string(e.mode),
+                   e.type == bondlaw::BondType::serial ? "serial" : "parallel", e.fn, e.fs2, e.fr2, e.ft2,
+                   e.axial_strain);
+  breakage.close();
   const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
   std::printf("  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "
               "integration %.0f %%\n",
@@ -184,14 +187,12 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
   return c;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  const Options o = parse(argc, argv);
+int run(const Options& o) {
+  cli::require_writable_directory(o.out);
   std::mt19937_64 rng(o.seed);
-  std::printf("cemented_triaxial: %d spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
+  std::printf("cemented_triaxial: %ld spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
               o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
-  Simulation s = dem::loose_packing(make_law(o, 0.1), o.spheres, density_scaling * density, rng);
+  Simulation s = dem::loose_packing(make_law(o, 0.1), int(o.spheres), density_scaling * density, rng);
   s.dt = 0.2 * s.critical_time_step();
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
     dem::compact(s, 1.0, o.profile_steps);
@@ -218,7 +219,13 @@ int main(int argc, char** argv) try {
     std::printf("%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3);
   }
   return 0;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "cemented_triaxial: %s\n", e.what());
-  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::run_program("cemented_triaxial", [&] {
+    Options o;
+    return parse(argc, argv, o) ? run(o) : 0;
+  });
 }

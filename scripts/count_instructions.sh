@@ -5,7 +5,8 @@ set -euo pipefail
 exe=${1:-build}/bench/step_instructions
 contacts=1000
 count() {  # case features scalar sweeps -> Ir
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$exe" "$1" "$2" "$3" $contacts "$4" 2>&1 |
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$exe" --case "$1" --features "$2" --scalar "$3" \
+    --contacts $contacts --sweeps "$4" 2>&1 |
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
 }
 printf "%-18s %-14s %-7s %s\n" case features scalar instructions/contact-step

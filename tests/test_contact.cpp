@@ -650,3 +650,117 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
     }
   }
 }
+
+TEST_CASE_TEMPLATE("elastic_energy: the work done on an elastic path is the energy stored, spring by spring", T, float,
+                   double) {
+  // Unbonded, parallel and serial contacts loaded along a path that stays
+  // elastic (below every slider and strength): the trapezoidal work of the
+  // loads on the imposed increments (exact for linear springs) against the
+  // change of elastic_energy().
+  for (int kind = 0; kind < 3; ++kind) {
+    Rig<T> rig;
+    const T Db = T(0.29) * T(2) * R0<T>, Hb = kind == 2 ? T(0.05) * Db : T(0);
+    if (kind > 0) rig.form(Db, Hb);
+    else rig.k.overlap = T(0);
+    const auto energy = [&] {
+      return rig.law.elastic_energy(rig.s, kind > 0 ? &rig.bond : nullptr, rig.k.overlap, R0<T>, R0<T>);
+    };
+    const T E0 = energy().total();
+    long double work = 0;
+    auto previous = rig.move(T(0), {});
+    const int n = 200;
+    for (int i = 1; i <= n; ++i) {
+      const T du = T(i <= n / 2 ? 1e-11 : -0.5e-11), dr = T(i <= n / 2 ? 1e-7 : -0.3e-7);
+      const T overlap_before = rig.k.overlap;
+      const auto r = rig.move(T(2e-10), {du, T(0.5) * du, 0}, {dr, 0, T(0.7) * dr});
+      const long double dn = (long double)rig.k.overlap - overlap_before;  // as rounded into the overlap
+      REQUIRE(!r.event.occurred());
+      work += 0.5L * ((long double)previous.loads.force.x + r.loads.force.x) * du +
+              0.5L * ((long double)previous.loads.force.y + r.loads.force.y) * (0.5L * du) +
+              0.5L * ((long double)previous.loads.normal_force + r.loads.normal_force) * dn +
+              0.5L * ((long double)previous.loads.moment.x + r.loads.moment.x) * dr +
+              0.5L * ((long double)previous.loads.moment.z + r.loads.moment.z) * (0.7L * dr);
+      previous = r;
+    }
+    const auto e = energy();
+    INFO("kind ", kind, ": work ", (double)work, ", energy change ", (double)(e.total() - E0));
+    CHECK(test::relative_error(e.total() - E0, work) < (sizeof(T) == 4 ? 1e-4 : 1e-10));
+    // Each spring by hand: 0.5 load^2 / stiffness.
+    const T Kn_p = rig.Kn_p(), Ks_p = Kn_p / T(5), Rc = rig.Rc();
+    const T Kr_p = T(0.25) * Kn_p * Rc * Rc, Kt_p = T(0.5) * Ks_p * Rc * Rc;
+    const T t = sizeof(T) == 4 ? T(1e-5) : T(1e-13);
+    if (kind == 2) {  // series: one load per direction, shared by both springs
+      const T Fn = rig.bond.normal_stiffness * (rig.k.overlap + Hb);
+      CHECK(test::relative_error(e.particle.normal, T(0.5) * Fn * Fn / Kn_p) < t);
+      CHECK(test::relative_error(e.particle.normal + e.bond.normal, T(0.5) * Fn * Fn / rig.bond.normal_stiffness) < t);
+      const T Ms = squared_norm(rig.s.bond_shear_force), Mr = squared_norm(rig.s.bond_rolling_moment);
+      CHECK(test::relative_error(e.particle.shear, T(0.5) * Ms / Ks_p) < t);
+      CHECK(test::relative_error(e.particle.rolling, T(0.5) * Mr / Kr_p) < t);
+      CHECK(test::relative_error(e.particle.twisting + e.bond.twisting,
+                                 T(0.5) * rig.s.bond_twisting_moment * rig.s.bond_twisting_moment /
+                                     rig.bond.twisting_stiffness) < t);
+    } else {
+      CHECK(test::relative_error(e.particle.normal, T(0.5) * Kn_p * rig.k.overlap * rig.k.overlap) < t);
+      CHECK(test::relative_error(e.particle.shear, T(0.5) * squared_norm(rig.s.shear_force) / Ks_p) < t);
+      CHECK(test::relative_error(e.particle.rolling, T(0.5) * squared_norm(rig.s.rolling_moment) / Kr_p) < t);
+      CHECK(test::relative_error(e.particle.twisting, T(0.5) * rig.s.twisting_moment * rig.s.twisting_moment / Kt_p) <
+            t);
+      if (kind == 1) {
+        const T d = rig.k.overlap;
+        CHECK(test::relative_error(e.bond.normal, T(0.5) * rig.bond.normal_stiffness * d * d) < t);
+        CHECK(test::relative_error(e.bond.rolling, T(0.5) * squared_norm(rig.s.bond_rolling_moment) /
+                                                       rig.bond.rolling_stiffness) < t);
+      } else {
+        CHECK(e.bond.total() == T(0));
+      }
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("bond_failure: Eq. 13's terms of an intact bond by hand, crossing 1 where the step breaks it", T,
+                   float, double) {
+  Rig<T> rig;
+  const T Db = T(0.29) * T(2) * R0<T>;
+  rig.form(Db, T(0));
+  rig.move(T(-1e-8), {});  // a little tension: fn below its value at rest
+  const T Rnc = rig.bond.strength.Rnc, Rnt = rig.bond.strength.Rnt, range = Rnc + Rnt;
+  const auto S = [](T fn, T k1, T k2, T k3) { return fn * (k1 + k2 * std::pow(-std::log(fn), k3)); };
+  T last_sum = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const typename Rig<T>::Law::State before = rig.s;
+    const auto r = rig.move(T(0), {T(2e-10), 0, 0}, {0, T(1e-6), T(1e-6)});
+    if (r.event.occurred()) {
+      INFO("broke after ", i, " steps; last intact sum ", last_sum);
+      CHECK(last_sum < T(1));
+      CHECK(r.event.diagnostics.fs2 + r.event.diagnostics.fr2 + r.event.diagnostics.ft2 >= T(1));
+      CHECK(i > 10);
+      (void)before;
+      return;
+    }
+    const auto f = rig.law.bond_failure(rig.s, rig.bond, rig.k.overlap);
+    const T Fn = rig.bond.normal_stiffness * (rig.k.overlap - rig.s.reference_overlap);
+    const T fn = (Fn + Rnt) / range;
+    const T fs2 = squared_norm(rig.s.bond_shear_force) / (S(fn, T(0.055), T(0.439), T(0.696)) * range) /
+                  (S(fn, T(0.055), T(0.439), T(0.696)) * range);
+    const T Rr = S(fn, T(0), T(0.324), T(0.757)) * range * Db / T(2);
+    const T Rt = S(fn, T(0.031), T(0.327), T(0.692)) * range * Db / T(2);
+    const T t = sizeof(T) == 4 ? T(2e-4) : T(1e-11);
+    REQUIRE(f.mode == FailureMode::intact);
+    CHECK(test::relative_error(f.fn, fn) < t);
+    CHECK(test::relative_error(f.fs2, fs2) < t);
+    CHECK(test::relative_error(f.fr2, squared_norm(rig.s.bond_rolling_moment) / (Rr * Rr)) < t);
+    CHECK(test::relative_error(f.ft2, rig.s.bond_twisting_moment * rig.s.bond_twisting_moment / (Rt * Rt)) < t);
+    last_sum = f.fs2 + f.fr2 + f.ft2;
+  }
+  FAIL("the bond never broke");
+}
+
+TEST_CASE_TEMPLATE("bond_failure: no intact bond, empty terms", T, float, double) {
+  Rig<T> rig;
+  rig.form(T(0.29) * T(2) * R0<T>, T(0));
+  rig.s.bond = BondState::none;
+  const auto f = rig.law.bond_failure(rig.s, rig.bond, rig.k.overlap);
+  CHECK(f.mode == FailureMode::intact);
+  CHECK(f.fn == T(0));
+  CHECK(f.fs2 + f.fr2 + f.ft2 == T(0));
+}

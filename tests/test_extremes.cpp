@@ -162,3 +162,67 @@ TEST_CASE("float tracks double over 1e5 steps of loading and unloading") {
   MESSAGE("float vs double over 1e5 steps: worst force difference ", worst / peak, " of the peak force");
   CHECK(worst <= 1e-4 * peak);
 }
+
+TEST_CASE_TEMPLATE("make_bond refuses geometry whose constants the step cannot square, naming the constant", T, float,
+                   double) {
+  const bondlaw::ContactLaw<T> law;
+  const bool is_double = sizeof(T) == 8;
+  const T R = T(1e-4), Db = T(0.29) * T(2) * R;
+  struct Case {
+    T R1, Db, Hb;
+    const char* names;
+  };
+  // Hb/Db past exp(C2 m)'s overflow (Eq. 10a); huge spheres (Kr,p = 0.25 Kn,p Rc^2 ~ R^3); a vanishing bond.
+  const Case cases[] = {{R, Db, T(is_double ? 1000 : 130) * Db, "Rnc (Eqs. 9a, 10a"},
+                        {T(is_double ? 1e60 : 1e8), T(1e-3), T(0), "Kr,p (Table 1"},
+                        {R, T(is_double ? 1e-200 : 1e-25), T(0), "Rnc"}};
+  for (const Case& c : cases) {
+    std::string message;
+    try {
+      (void)law.make_bond(c.R1, c.R1, c.Db, c.Hb);
+    } catch (const std::invalid_argument& e) {
+      message = e.what();
+    }
+    INFO(message);
+    CHECK(message.find(c.names) != std::string::npos);
+    CHECK(message.find("valid range") != std::string::npos);
+  }
+}
+
+TEST_CASE_TEMPLATE("every bond make_bond accepts steps finitely, intact, at breakage and after", T, float, double) {
+  const bondlaw::ContactLaw<T> law;
+  // Radii across the whole range make_bond takes and past both of its ends.
+  const T big = sizeof(T) == 8 ? T(1e60) : T(1e8), small = sizeof(T) == 8 ? T(1e-60) : T(1e-8);
+  int accepted = 0, refused = 0;
+  for (const T R : test::log_grid(small, big, 25))
+    for (const T beta : {T(1e-6), T(0.01), T(0.29), T(1)})
+      for (const T m : {T(0), T(0.05), T(1), T(100), T(1000)}) {
+        const T Db = beta * T(2) * R, Hb = m * Db;
+        typename bondlaw::ContactLaw<T>::Bond bond;
+        try {
+          bond = law.make_bond(R, R, Db, Hb);
+        } catch (const std::invalid_argument&) {
+          ++refused;
+          continue;
+        }
+        ++accepted;
+        // Motion scaled to the geometry: per step 1e-4 R of shear and
+        // normal travel (in, then out), 1e-4 rad of rolling and twisting.
+        auto s = law.form_bond({}, bond, -Hb);
+        auto k = at_rest<T>(R, -Hb);
+        for (int i = 0; i < 400; ++i) {
+          const T dn = (i < 100 ? T(1e-4) : T(-2e-4)) * R;
+          k.overlap += dn;
+          k.contact_velocity = Vec3<T>{T(1e-4) * R, T(0.5e-4) * R, dn} * (T(1) / k.dt);
+          k.relative_angular_velocity = Vec3<T>{T(1e-4), T(-1e-4), T(1e-4)} * (T(1) / k.dt);
+          k.frame_rotation = {T(1e-4), 0, 0};
+          const auto r = law.step(s, bond, k);
+          INFO("R = ", R, ", Db = ", Db, ", Hb = ", Hb, ", step ", i);
+          require_finite<T>(r);
+          s = r.state;
+        }
+      }
+  MESSAGE(accepted, " geometries accepted, ", refused, " refused");
+  CHECK(accepted > 150);  // 318 double, 198 float
+  CHECK(refused > 150);
+}

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dem.hpp"
@@ -20,7 +22,9 @@ inline Simulation loose_packing(const Law& law, int spheres, double density, std
   std::uniform_real_distribution<double> radius(0.8e-4, 1.2e-4), u(0, 1);
   std::vector<Sphere> s;
   double solid = 0;
-  std::vector<double> radii(static_cast<unsigned>(std::clamp(spheres, 2, 1000000)));
+  if (spheres < 2 || spheres > 1000000)
+    throw std::invalid_argument("loose_packing: " + std::to_string(spheres) + " spheres; valid range: [2, 1000000]");
+  std::vector<double> radii(static_cast<unsigned>(spheres));
   for (double& r : radii) r = radius(rng), solid += 4.0 / 3 * pi * r * r * r;
   const double width = std::cbrt(solid / 0.22 / 2);  // solid fraction 0.22 at the start
   const V low{0, 0, 0}, high{width, width, 2 * width};

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
 
 #include "bond.hpp"
 #include "config.hpp"
@@ -94,6 +97,25 @@ struct StepResult {
 template <class T>
 struct ContactStiffness {
   T normal{}, shear{}, rolling{}, twisting{};
+};
+
+// Elastic energy held by one set of springs, 0.5 load^2 / stiffness [J].
+template <class T>
+struct SpringEnergy {
+  T normal{}, shear{}, rolling{}, twisting{};
+
+  BONDLAW_HOST_DEVICE constexpr T total() const noexcept { return normal + shear + rolling + twisting; }
+};
+
+// The elastic energy of a contact now: the unbonded (particle) springs of
+// Table 1 and the bond springs of Table 2. An intact serial bond's series
+// springs carry one load each: 0.5 F^2/Kp in the particle spring and
+// 0.5 F^2 (1/K - 1/Kp) in the bond spring, K the series stiffness.
+template <class T>
+struct ContactEnergy {
+  SpringEnergy<T> particle, bond;
+
+  BONDLAW_HOST_DEVICE constexpr T total() const noexcept { return particle.total() + bond.total(); }
 };
 
 namespace detail {
@@ -311,6 +333,7 @@ class ContactLaw {
     b.shear_stiffness = Ks;
     if constexpr (F.rolling) b.rolling_stiffness = Kr;
     if constexpr (F.twisting) b.twisting_stiffness = Kt;
+    require_representable(b, R1, R2, Db, Hb);
     return b;
   }
 
@@ -420,7 +443,139 @@ class ContactLaw {
     return k;
   }
 
+  // The elastic energy in the contact's springs as the state holds them, at
+  // `overlap` (the kinematics' un); `bond` may be null for an unbonded contact.
+  BONDLAW_HOST_DEVICE ContactEnergy<T> elastic_energy(const State& s, const Bond* bond, T overlap, T R1,
+                                                      T R2) const noexcept {
+    ContactEnergy<T> e;
+    const T R = harmonic_mean_radius(R1, R2);
+    // No load, no energy: also where a stiffness is 0 (beta_c -> 0) or a direction is switched off.
+    const auto half_squared_over = [](T load_squared, T stiffness) {
+      return load_squared > T(0) ? T(0.5) * load_squared / stiffness : T(0);
+    };
+    Vec3<T> rolling_p{}, rolling_b{};
+    T twisting_p = T(0), twisting_b = T(0);
+    if constexpr (F.rolling) rolling_p = s.rolling_moment;
+    if constexpr (F.twisting) twisting_p = s.twisting_moment;
+    if constexpr (F.bonds) {
+      if constexpr (F.rolling) rolling_b = s.bond_rolling_moment;
+      if constexpr (F.twisting) twisting_b = s.bond_twisting_moment;
+      if (bond != nullptr && s.bond == BondState::serial) {  // locked series springs, one load each
+        const ContactStiffness<T> kp = particle_stiffness(R, T(0));
+        const T Fn = bond->normal_stiffness * (overlap - s.reference_overlap);
+        const T loads_squared[4] = {Fn * Fn, squared_norm(s.bond_shear_force), squared_norm(rolling_b),
+                                    twisting_b * twisting_b};
+        const T series[4] = {bond->normal_stiffness, bond->shear_stiffness, rolling_stiffness_of(*bond),
+                             twisting_stiffness_of(*bond)};
+        const T particle_k[4] = {kp.normal, kp.shear, kp.rolling, kp.twisting};
+        T* particle_out[4] = {&e.particle.normal, &e.particle.shear, &e.particle.rolling, &e.particle.twisting};
+        T* bond_out[4] = {&e.bond.normal, &e.bond.shear, &e.bond.rolling, &e.bond.twisting};
+        for (int d = 0; d < 4; ++d) {
+          if (!(loads_squared[d] > T(0))) continue;
+          *particle_out[d] = half_squared_over(loads_squared[d], particle_k[d]);
+          *bond_out[d] = half_squared_over(loads_squared[d], series[d]) - *particle_out[d];
+        }
+        return e;
+      }
+    }
+    T un0 = T(0), Rc_now = T(0);
+    if constexpr (F.bonds) un0 = s.bond == BondState::none ? s.reference_overlap : T(0);
+    if constexpr (F.modification2)
+      Rc_now = s.initial_contact_radius > T(0) ? shrink_(s.initial_contact_radius, unbonded_radius(R1, R2), s.slip)
+                                                : T(0);
+    const ContactStiffness<T> kp = particle_stiffness(R, Rc_now);
+    const T Fn_p = std::max(T(0), kp.normal * (overlap - un0));
+    e.particle.normal = half_squared_over(Fn_p * Fn_p, kp.normal);
+    e.particle.shear = half_squared_over(squared_norm(s.shear_force), kp.shear);
+    if constexpr (F.rolling) e.particle.rolling = half_squared_over(squared_norm(rolling_p), kp.rolling);
+    if constexpr (F.twisting) e.particle.twisting = half_squared_over(twisting_p * twisting_p, kp.twisting);
+    if constexpr (F.bonds) {
+      if (bond != nullptr && s.bond == BondState::parallel) {
+        const T stretch = overlap - s.reference_overlap;
+        e.bond.normal = T(0.5) * bond->normal_stiffness * stretch * stretch;
+        e.bond.shear = half_squared_over(squared_norm(s.bond_shear_force), bond->shear_stiffness);
+        if constexpr (F.rolling) e.bond.rolling = half_squared_over(squared_norm(rolling_b), bond->rolling_stiffness);
+        if constexpr (F.twisting)
+          e.bond.twisting = half_squared_over(twisting_b * twisting_b, bond->twisting_stiffness);
+      }
+    }
+    return e;
+  }
+
+  // Eq. 13 for an intact bond as the state holds it, at `overlap`: fn and the
+  // exact fs^2, fr^2, ft^2 of its loads (how close it is to breaking); mode
+  // is what the next check would find. For a contact without an intact bond:
+  // an empty result (mode intact, every term 0).
+  BONDLAW_HOST_DEVICE FailureDiagnostics<T> bond_failure(const State& s, const Bond& bond, T overlap) const noexcept
+    requires(F.bonds)
+  {
+    if (s.bond == BondState::none) return {};
+    Vec3<T> rolling{};
+    T twisting = T(0);
+    if constexpr (F.rolling) rolling = s.bond_rolling_moment;
+    if constexpr (F.twisting) twisting = s.bond_twisting_moment;
+    return evaluate_failure(fit_, bond.strength, bond.normal_stiffness * (overlap - s.reference_overlap),
+                            squared_norm(s.bond_shear_force), squared_norm(rolling), twisting * twisting);
+  }
+
  private:
+  BONDLAW_HOST_DEVICE static T rolling_stiffness_of([[maybe_unused]] const Bond& b) noexcept {
+    if constexpr (F.rolling) return b.rolling_stiffness;
+    else return T(1);  // never used: no rolling load
+  }
+  BONDLAW_HOST_DEVICE static T twisting_stiffness_of([[maybe_unused]] const Bond& b) noexcept {
+    if constexpr (F.twisting) return b.twisting_stiffness;
+    else return T(1);
+  }
+
+  // What the step can hold without inf or NaN. It squares the strengths and
+  // their inverses (Eq. 13) and loads up to them: those must have a finite,
+  // normal square. Stiffnesses only scale increments and must not be so
+  // large that a load near the strength would need an overflowing stiffness
+  // times displacement: at most sqrt(max); the rolling and twisting ones may
+  // be 0 (beta_c -> 0 leaves Table 1 without them), the normal and shear ones
+  // not. E.g. exp(C2 m) of Eq. 10a overflows for m = Hb/Db >~ 1000 in double.
+  void require_representable(const Bond& b, T R1, T R2, T Db, T Hb) const {
+    const T R = harmonic_mean_radius(R1, R2);
+    const ContactStiffness<T> at_beta_c = particle_stiffness(R, T(0));
+    const ContactStiffness<T> at_bond = particle_stiffness(R, std::max(Db / T(2), unbonded_radius(R1, R2)));
+    T Kr = T(0), Kt = T(0);
+    if constexpr (F.rolling) Kr = b.rolling_stiffness;
+    if constexpr (F.twisting) Kt = b.twisting_stiffness;
+    enum Lower { normal_square, positive, non_negative };
+    const struct {
+      const char* name;
+      T value;
+      Lower lower;
+    } constants[] = {{"Rnc (Eqs. 9a, 10a: C1 exp(C2 m) n^C3)", b.strength.Rnc, normal_square},
+                     {"Rnt (Eq. 9b)", b.strength.Rnt, normal_square},
+                     {"1/(Rnc + Rnt) (Eq. 13)", b.strength.inv_normal_range, normal_square},
+                     {"2/((Rnc + Rnt) Db) (Eq. 13)", b.strength.inv_moment_range, normal_square},
+                     {"Kn,b (Eq. 3, or in series)", b.normal_stiffness, positive},
+                     {"Ks,b (Eq. 4, or in series)", b.shear_stiffness, positive},
+                     {"Kr,b (Eq. 7, or in series)", Kr, non_negative},
+                     {"Kt,b (Eq. 8, or in series)", Kt, non_negative},
+                     {"Kn,p (Table 1)", at_beta_c.normal, positive},
+                     {"Ks,p (Table 1)", at_beta_c.shear, positive},
+                     {"Kr,p (Table 1, Rc = beta_c R)", at_beta_c.rolling, non_negative},
+                     {"Kt,p (Table 1, Rc = beta_c R)", at_beta_c.twisting, non_negative},
+                     {"Kr,p (Table 1, Rc = Rb)", at_bond.rolling, non_negative},
+                     {"Kt,p (Table 1, Rc = Rb)", at_bond.twisting, non_negative}};
+    const T low = std::sqrt(std::numeric_limits<T>::min()), high = std::sqrt(std::numeric_limits<T>::max());
+    for (const auto& c : constants) {
+      const bool above = c.lower == normal_square ? c.value >= low : c.lower == positive ? c.value > T(0) : c.value >= T(0);
+      if (above && c.value <= high) continue;  // false for NaN
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "bondlaw: bond geometry R1 = " << R1 << ", R2 = " << R2 << ", Db = " << Db << ", Hb = " << Hb
+          << " (m = Hb/Db = " << Hb / Db << ") gives " << c.name << " = " << c.value << "; valid range: "
+          << (c.lower == normal_square ? "[" : c.lower == positive ? "(" : "[")
+          << (c.lower == normal_square ? low : T(0)) << ", " << high
+          << "], where the step's squares of loads and strengths stay finite (rescale the units, or use double)";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+
   BONDLAW_HOST_DEVICE T unbonded_radius(T R1, T R2) const noexcept {
     return contact_radius(particle_->contact_size_factor, harmonic_mean_radius(R1, R2));
   }

@@ -8,56 +8,46 @@
 //   sample.in        variables for the deck: time step, pair granular coefficients
 //                    mapped from Table 1 at the mean radius, box and layer heights
 //
-// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--out DIR]
+// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--out DIR] (--help: all, with ranges)
 #include <cstdio>
-#include <exception>
 #include <random>
 #include <stdexcept>
 #include <string>
 
-#include "../../examples/dem/dem.hpp"
-#include "../../examples/dem/options.hpp"
-#include "../../examples/dem/sample.hpp"
+#include "cli/options.hpp"
+#include "cli/output.hpp"
+#include "dem/dem.hpp"
+#include "dem/sample.hpp"
 
 namespace {
 
 struct Options {
-  int spheres = 300;
+  long spheres = 300;
   unsigned seed = 3;
   double beta0 = 0.29, w = 0.2, m0 = 0.1;
   std::string out = ".";
 };
 
-Options parse(int argc, char **argv) {
-  Options o;
-  dem::parse_option_pairs(argc, argv, [&o](const std::string &a, const std::string &v) {
-    if (a == "--spheres") o.spheres = std::stoi(v);
-    else if (a == "--seed") o.seed = unsigned(std::stoul(v));
-    else if (a == "--beta0") o.beta0 = std::stod(v);
-    else if (a == "--w") o.w = std::stod(v);
-    else if (a == "--m0") o.m0 = std::stod(v);
-    else if (a == "--out") o.out = v;
-    else return false;
-    return true;
-  });
-  if (o.spheres < 2) throw std::invalid_argument("--spheres must be at least 2");
-  return o;
+// Returns false after --help.
+bool parse(int argc, char **argv, Options &o) {
+  cli::OptionParser p("make_sample",
+                      "A cemented sample for LAMMPS made on the reference integrator: writes DIR/sample.data, "
+                      "DIR/sample.geometry\nand DIR/sample.in (see integrations/lammps/README.md).");
+  p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
+      .integer("--seed", o.seed, "", "random seed of the packing and the bond sizes", 0U, 4294967295U)
+      .real("--beta0", o.beta0, "", "mean bond size ratio beta_0 (Eq. 16)", cli::open_closed(0, 1))
+      .real("--w", o.w, "", "half-width of the beta_b distribution (Eq. 16)", cli::closed_open(0, 1))
+      .real("--m0", o.m0, "", "largest bond slenderness Hb/Db bonded (Section 3)", cli::closed(0, 10))
+      .path("--out", o.out, "output directory (created if missing)");
+  return p.parse(argc, argv);
 }
 
-std::FILE *open(const std::string &path) {
-  std::FILE *f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + path);
-  return f;
-}
-
-}  // namespace
-
-int main(int argc, char **argv) try {
-  const Options o = parse(argc, argv);
+int run(const Options &o) {
+  cli::require_writable_directory(o.out);  // before the minutes of packing
   constexpr double density = 2650e3;  // quartz x 1e3: quasi-static mass scaling, as in cemented_triaxial
   std::mt19937_64 rng(o.seed);
   const bondlaw::ParticleParameters<double> packing({.friction = 0.1});
-  dem::Simulation sim = dem::loose_packing(dem::Law(packing), o.spheres, density, rng);
+  dem::Simulation sim = dem::loose_packing(dem::Law(packing), int(o.spheres), density, rng);
   sim.dt = 0.2 * sim.critical_time_step();
   dem::compact(sim, 0.6, 400000);  // just past jamming at friction 0.1: most neighbours touch
   for (int i = 0; i < 20000; ++i) {  // servo the walls to a light 10 kPa: the sample is nearly unloaded when freed
@@ -99,41 +89,46 @@ int main(int argc, char **argv) try {
 
   // Sample coordinates: the box the walls left, padded so that LAMMPS's fixed boundaries hold every sphere.
   const double pad = 4 * R;
-  std::FILE *data = open(o.out + "/sample.data");
-  std::fprintf(data, "cemented sample by bondlaw make_sample: %d spheres, %zu bonds, seed %u\n\n", o.spheres,
-               bonds.size(), o.seed);
-  std::fprintf(data, "%zu atoms\n%zu bonds\n1 atom types\n1 bond types\n\n", sim.spheres.size(), bonds.size());
-  std::fprintf(data, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad,
-               sim.high.x + pad, sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
-  std::fprintf(data, "Atoms # hybrid\n\n");
+  cli::OutputFile data(o.out + "/sample.data");
+  data.print("cemented sample by bondlaw make_sample: %ld spheres, %zu bonds, seed %u\n\n", o.spheres, bonds.size(),
+             o.seed);
+  data.print("%zu atoms\n%zu bonds\n1 atom types\n1 bond types\n\n", sim.spheres.size(), bonds.size());
+  data.print("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad, sim.high.x + pad,
+             sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
+  data.print("Atoms # hybrid\n\n");
   for (std::size_t i = 0; i < sim.spheres.size(); ++i) {
     const dem::Sphere &s = sim.spheres[i];
-    std::fprintf(data, "%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
+    data.print("%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
   }
-  std::fprintf(data, "\nBonds\n\n");
-  for (std::size_t n = 0; n < bonds.size(); ++n)
-    std::fprintf(data, "%zu 1 %zu %zu\n", n + 1, bonds[n].i + 1, bonds[n].j + 1);
-  std::fclose(data);
+  data.print("\nBonds\n\n");
+  for (std::size_t n = 0; n < bonds.size(); ++n) data.print("%zu 1 %zu %zu\n", n + 1, bonds[n].i + 1, bonds[n].j + 1);
+  data.close();
 
-  std::FILE *geometry = open(o.out + "/sample.geometry");
-  std::fprintf(geometry, "# atom1 atom2 Db Hb [m]\n");
-  for (const BondLine &b : bonds) std::fprintf(geometry, "%zu %zu %.17g %.17g\n", b.i + 1, b.j + 1, b.Db, b.Hb);
-  std::fclose(geometry);
+  cli::OutputFile geometry(o.out + "/sample.geometry");
+  geometry.print("# atom1 atom2 Db Hb [m]\n");
+  for (const BondLine &b : bonds) geometry.print("%zu %zu %.17g %.17g\n", b.i + 1, b.j + 1, b.Db, b.Hb);
+  geometry.close();
 
-  std::FILE *in = open(o.out + "/sample.in");
-  std::fprintf(in, "# written by make_sample: include after read_data\n");
-  std::fprintf(in, "variable dt equal %.17g\n", 0.2 * sim.critical_time_step());
-  std::fprintf(in, "variable kn equal %.17g\nvariable kt equal %.17g\n", kn, kt);
-  std::fprintf(in, "variable k_roll equal %.17g\nvariable mu_roll equal %.17g\n", k_roll, mu_roll);
-  std::fprintf(in, "variable k_twist equal %.17g\nvariable mu_twist equal %.17g\n", k_twist, mu_twist);
-  std::fprintf(in, "variable bottom equal %.17g\nvariable top equal %.17g\n", sim.low.z + 2 * R, sim.high.z - 2 * R);
-  std::fprintf(in, "variable area equal %.17g\nvariable height equal %.17g\n",
-               (sim.high.x - sim.low.x) * (sim.high.y - sim.low.y), sim.high.z - sim.low.z);
-  std::fclose(in);
-  std::printf("%d spheres, %zu bonds (void ratio %.3f) in %s\n", o.spheres, bonds.size(),
+  cli::OutputFile in(o.out + "/sample.in");
+  in.print("# written by make_sample: include after read_data\n");
+  in.print("variable dt equal %.17g\n", 0.2 * sim.critical_time_step());
+  in.print("variable kn equal %.17g\nvariable kt equal %.17g\n", kn, kt);
+  in.print("variable k_roll equal %.17g\nvariable mu_roll equal %.17g\n", k_roll, mu_roll);
+  in.print("variable k_twist equal %.17g\nvariable mu_twist equal %.17g\n", k_twist, mu_twist);
+  in.print("variable bottom equal %.17g\nvariable top equal %.17g\n", sim.low.z + 2 * R, sim.high.z - 2 * R);
+  in.print("variable area equal %.17g\nvariable height equal %.17g\n",
+           (sim.high.x - sim.low.x) * (sim.high.y - sim.low.y), sim.high.z - sim.low.z);
+  in.close();
+  std::printf("%ld spheres, %zu bonds (void ratio %.3f) in %s\n", o.spheres, bonds.size(),
               1 / dem::solid_fraction(sim) - 1, o.out.c_str());
   return 0;
-} catch (const std::exception &e) {
-  std::fprintf(stderr, "make_sample: %s\n", e.what());
-  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  return cli::run_program("make_sample", [&] {
+    Options o;
+    return parse(argc, argv, o) ? run(o) : 0;
+  });
 }

@@ -1,0 +1,89 @@
+#!/bin/bash
+# The programs as a user runs them: --help, bad options, a full disk and an
+# unwritable output directory. Each case names what must happen; the test
+# fails on the first case that does not.
+#   command_lines.sh BONDED_PAIR CEMENTED_TRIAXIAL BOND_PROPERTIES [MAKE_SAMPLE] WORKDIR
+set -uo pipefail
+if [ $# -eq 5 ]; then
+  bonded_pair=$1 triaxial=$2 properties=$3 make_sample=$4 work=$5
+else
+  bonded_pair=$1 triaxial=$2 properties=$3 make_sample="" work=$4
+fi
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect STATUS PATTERN -- COMMAND...: the exit status and a pattern of stdout+stderr.
+expect() {
+  local status=$1 pattern=$2
+  shift 3
+  local out code
+  out=$(timeout 120 "$@" 2>&1)
+  code=$?
+  if [ "$code" != "$status" ]; then fail "$* -> status $code, expected $status: $(echo "$out" | tail -2)"; return; fi
+  if ! grep -qE -- "$pattern" <<<"$out"; then fail "$* -> output lacks /$pattern/: $(echo "$out" | tail -2)"; return; fi
+  echo "ok: $* -> $code"
+}
+
+# --help: every option listed with its default, status 0.
+for program in "$bonded_pair" "$triaxial" "$properties" $make_sample; do
+  expect 0 "^usage: " -- "$program" --help
+  out=$("$program" --help)
+  options=$(grep -cE '^  --' <<<"$out")
+  defaults=$(grep -cE '; default: ' <<<"$out")
+  [ "$options" -ge 3 ] && [ "$defaults" -ge $((options - 1)) ] || fail "$program --help: $options options, $defaults defaults"
+done
+grep -q -- "--radius X" <<<"$("$bonded_pair" --help)" && grep -q "\[m\]; range (0, inf); default: 1e-04" <<<"$("$bonded_pair" --help)" ||
+  fail "bonded_pair --help does not give --radius with unit, range and default"
+
+# Malformed numbers, NaN, out of range, inexact integers, unknown options, missing values: status 2, the option named.
+expect 2 "--normal-force = nan is not a finite number" -- "$bonded_pair" --normal-force nan
+expect 2 "--gap = -1e-6 is out of range; valid range: \[0, inf\)" -- "$bonded_pair" --gap -1e-6
+expect 2 "--gap = nan is not a finite number" -- "$bonded_pair" --gap nan
+expect 2 "--radius expects a number, got '1e-4abc'" -- "$bonded_pair" --radius 1e-4abc
+expect 2 "--steps = 1e12 is out of range" -- "$bonded_pair" --steps 1e12
+expect 2 "--steps expects an integer, got '1.5'" -- "$bonded_pair" --steps 1.5
+expect 2 "--steps = 9223372036854775807 is out of range" -- "$bonded_pair" --steps 9223372036854775807
+expect 2 "--radius = 1e999 is not a finite number" -- "$bonded_pair" --radius 1e999
+expect 2 "missing value after --steps" -- "$bonded_pair" --steps
+expect 2 "missing value after --steps" -- "$bonded_pair" --steps --csv x.csv
+expect 2 "unknown option --bogus" -- "$bonded_pair" --bogus 1
+expect 2 "option --steps is given twice" -- "$bonded_pair" --steps 100 --steps=200
+expect 2 "--bond = 'diagonal' is not one of parallel\|serial" -- "$bonded_pair" --bond diagonal
+expect 2 "a serial bond needs --gap > 0" -- "$bonded_pair" --bond serial --gap 0
+expect 2 "--normal-force 10 N alone breaks the bond" -- "$bonded_pair" --normal-force 10
+expect 1 "Rnc \(Eqs. 9a, 10a.*valid range" -- "$bonded_pair" --bond serial --gap 0.1 --radius 1e-4 --beta-b 1e-4
+expect 0 "^broken mode=coupled" -- "$bonded_pair" --steps 4e2 --csv x.csv
+expect 2 "--spheres = 0 is out of range; valid range: \[20, 1000000\]" -- "$triaxial" --spheres 0
+expect 2 "--confining = nan is not a finite number" -- "$triaxial" --confining nan
+expect 2 "--strain = nan is not a finite number" -- "$triaxial" --strain nan
+expect 2 "--contents = nan is not a finite number" -- "$triaxial" --contents 1,nan
+expect 2 "--contents: -1 is out of range" -- "$triaxial" --contents -1
+expect 2 "--shear-steps = 1e12 is out of range" -- "$triaxial" --shear-steps 1e12
+expect 2 "--radius expects a number, got 'abc'" -- "$properties" --radius abc
+# --shear-steps below 5 used to divide by zero (SIGFPE) in the progress report.
+for n in 1 3; do
+  expect 0 "^0.00,[-0-9.]+,[-0-9.]+," -- "$triaxial" --spheres 20 --contents 0 --shear-steps $n --out steps_$n
+  [ "$(wc -l <steps_$n/triaxial_0.csv)" -ge 2 ] || fail "--shear-steps $n wrote no CSV rows"
+done
+
+# A full disk: an error naming the file, never status 0.
+expect 1 "/dev/full: write failed: No space left on device" -- "$bonded_pair" --csv /dev/full
+expect 1 "standard output: write failed" -- bash -c "'$bonded_pair' > /dev/full"
+mkdir -p full_disk && ln -sf /dev/full full_disk/triaxial_0.csv
+expect 1 "full_disk/triaxial_0.csv: write failed: No space left on device" -- \
+  "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --out full_disk
+expect 1 "standard output: write failed" -- bash -c "'$properties' > /dev/full"
+
+# An output directory that cannot be written is found before any computation.
+touch not_a_directory
+start=$(date +%s)
+expect 1 "output directory not_a_directory/out cannot be created" -- "$triaxial" --out not_a_directory/out
+if [ -n "$make_sample" ]; then
+  expect 1 "output directory not_a_directory/out cannot be created" -- "$make_sample" --out not_a_directory/out
+  expect 2 "--spheres = 1 is out of range" -- "$make_sample" --spheres 1
+fi
+[ $(( $(date +%s) - start )) -le 5 ] || fail "the unwritable directory was found only after $(( $(date +%s) - start )) s"
+
+echo "$failures failure(s)"
+[ "$failures" -eq 0 ]
