@@ -2,13 +2,19 @@
 # Sets up, builds and runs the demo: the cemented-sand triaxial example
 # (uncemented, 1 % and 3 % bond content at 100 kPa, ~1 minute on 2 cores),
 # with its plots, into demo-output/. Extra arguments go to cemented_triaxial.
+# Every step's failure stops the script with a nonzero status (a full disk
+# included: the programs check their writes, the plots are checked here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh gnuplot-nox
 cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_TESTS=OFF -DBONDLAW_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-demo -j"$(nproc)" --target bond_properties cemented_triaxial
-./build-demo/examples/bond_properties | head -3
 mkdir -p demo-output
+./build-demo/examples/bond_properties >demo-output/bond_properties.txt
+head -3 demo-output/bond_properties.txt
 ./build-demo/examples/cemented_triaxial --out demo-output "$@"
 gnuplot -e "dir='demo-output'" tools/triaxial_plots.gp
+for png in demo-output/triaxial_curves.png demo-output/breakage_statistics.png; do
+  [ -s "$png" ] || { echo "demo: $png was not written" >&2; exit 1; }
+done
 echo "plots: demo-output/triaxial_curves.png demo-output/breakage_statistics.png"

@@ -19,14 +19,27 @@ namespace bondlaw {
 
 namespace detail {
 
+// The shortest decimal text that reads back as `value` (0.7, not 0.69999999999999996).
+template <class T>
+std::string shortest_text(T value) {
+  std::ostringstream out;
+  for (int digits = 1; digits <= 17; ++digits) {
+    out.str("");
+    out.precision(digits);
+    out << value;
+    std::istringstream back(out.str());
+    T read{};
+    if ((back >> read) && read == value) break;
+  }
+  return out.str();
+}
+
 // NaN fails every comparison, so `ok` written as a positive condition rejects it.
 template <class T>
 void require(bool ok, const char* name, T value, const char* valid_range) {
   if (ok) return;
-  std::ostringstream msg;
-  msg.precision(17);
-  msg << "bondlaw: parameter " << name << " = " << value << " is invalid; valid range: " << valid_range;
-  throw std::invalid_argument(msg.str());
+  throw std::invalid_argument(std::string("bondlaw: parameter ") + name + " = " + shortest_text(value) +
+                              " is invalid; valid range: " + valid_range);
 }
 
 template <class T>

@@ -61,6 +61,19 @@ if(BONDLAW_BUILD_TESTS)
     add_test(NAME lammps_fix_order
              COMMAND bash ${deck_dir}/tests/fix_order.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
                      ${CMAKE_CURRENT_BINARY_DIR}/test_fix_order)
+    # Real use: several runs, restarts, bad input and failed writes, the outputs LAMMPS users expect.
+    foreach(name IN ITEMS runs restart)
+      add_test(NAME lammps_${name}
+               COMMAND bash ${deck_dir}/tests/${name}.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:make_sample>
+                       ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_${name})
+      set_tests_properties(lammps_${name} PROPERTIES TIMEOUT 300)
+    endforeach()
+    add_test(NAME lammps_input_errors
+             COMMAND bash ${deck_dir}/tests/input_errors.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
+                     ${CMAKE_CURRENT_BINARY_DIR}/test_input_errors)
+    add_test(NAME lammps_outputs
+             COMMAND bash ${deck_dir}/tests/outputs.sh $<TARGET_FILE:lmp_bondlaw> ${deck_dir}/in.bonded_pair
+                     ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_outputs)
   else()
     message(STATUS "bondlaw: no mpirun found: skipping the LAMMPS MPI test")
   endif()

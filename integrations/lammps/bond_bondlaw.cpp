@@ -1,14 +1,19 @@
 // bond_style bondlaw (see bond_bondlaw.h and integrations/lammps/README.md).
 // Only LAMMPS calls that link against Debian's liblammps are used: the
-// plain-string error helpers, no formatted logging.
+// plain-string error and log helpers, no formatted logging.
 #include "lammps_fmt_compat.h"  // first: before any LAMMPS header
 
 #include "bond_bondlaw.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -23,6 +28,7 @@
 #include "neighbor.h"
 #include "output.h"
 #include "update.h"
+#include "utils.h"
 
 using namespace LAMMPS_NS;
 
@@ -46,21 +52,53 @@ std::uint64_t pair_key(tagint a, tagint b) {
 [[noreturn]] void fail_all(Error *error, const std::string &message) { error->all(FLERR, message); }
 [[noreturn]] void fail_one(Error *error, const std::string &message) { error->one(FLERR, message); }
 
-double number(Error *error, const std::string &what, const char *text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == std::strlen(text)) return v;
-  } catch (const std::exception &) {
-  }
-  fail_all(error, "bond_style bondlaw: " + what + " expects a number, got '" + std::string(text) + "'");
+std::string shortest(double v) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc{} ? std::string(buffer, end) : std::to_string(v);
 }
+
+// `text` as a finite number, the whole token; `where` names the command.
+double number(Error *error, const std::string &where, const std::string &what, const char *text) {
+  double v = 0;
+  const char *end = text + std::strlen(text);
+  const char *first = *text == '+' ? text + 1 : text;
+  const auto [last, ec] = std::from_chars(first, end, v);
+  if (*text == '\0' || ec != std::errc{} || last != end || !std::isfinite(v))
+    fail_all(error, where + ": " + what + " expects a finite number, got '" + std::string(text) + "'");
+  return v;
+}
+
+// `text` as an exact integer in [low, high].
+long long integer(Error *error, const std::string &where, const std::string &what, const char *text, long long low,
+                  long long high) {
+  long long v = 0;
+  const char *end = text + std::strlen(text);
+  const char *first = *text == '+' ? text + 1 : text;
+  const auto [last, ec] = std::from_chars(first, end, v);
+  if (*text == '\0' || ec != std::errc{} || last != end)
+    fail_all(error, where + ": " + what + " expects an integer, got '" + std::string(text) + "'");
+  if (v < low || v > high)
+    fail_all(error, where + ": " + what + " = " + std::string(text) + " is out of range; valid range: [" +
+                        std::to_string(low) + ", " + std::to_string(high) + "]");
+  return v;
+}
+
+// The restart file's mark of the bond style's section and of its record layout.
+constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '2'};
+constexpr int restart_settings = 7;  // Ep, xi, mu, beta_c, f_c, crushed_fn, flush
+
+const char *const events_header = "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force";
 
 }  // namespace
 
 namespace {
 Fix *make_prune_fix(LAMMPS *lmp, int narg, char **arg) { return new FixBondlawPrune(lmp, narg, arg); }
+Fix *make_state_fix(LAMMPS *lmp, int narg, char **arg) { return new FixBondlawState(lmp, narg, arg); }
+Compute *make_local_compute(LAMMPS *lmp, int narg, char **arg) { return new ComputeBondlawLocal(lmp, narg, arg); }
 }  // namespace
+
+// ---- fix bondlaw/prune ----
 
 int FixBondlawPrune::setmask() {
   return FixConst::PRE_EXCHANGE | FixConst::MIN_PRE_EXCHANGE | FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR |
@@ -81,11 +119,174 @@ void FixBondlawPrune::pre_exchange() {
 }
 
 void FixBondlawPrune::pre_neighbor() {
-  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->prune_broken_bonds();
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->before_neighbor_build();
 }
+
+void FixBondlawPrune::post_run() {
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->end_of_run();
+}
+
+// ---- fix bondlaw/state ----
+
+FixBondlawState::FixBondlawState(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  if (narg != 4) fail_all(error, "fix bondlaw/state: expected 'fix ID group bondlaw/state COLUMNS'");
+  columns_ = int(integer(error, "fix bondlaw/state", "COLUMNS", arg[3], 1, 1 << 20));
+  restart_peratom = 1;
+  create_attribute = 1;
+  wd_section = 1;  // refused in write_data_section_size
+  maxexchange = columns_;
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+}
+
+FixBondlawState::~FixBondlawState() {
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(records_);
+}
+
+// New rows are zero: records of slots without a formed bond.
+void FixBondlawState::grow_arrays(int nmax) {
+  memory->grow(records_, nmax, columns_, "bondlaw/state:records");
+  for (int i = rows_; i < nmax; ++i) std::memset(records_[i], 0, sizeof(double) * std::size_t(columns_));
+  rows_ = std::max(rows_, nmax);
+}
+
+void FixBondlawState::copy_arrays(int i, int j, int) {
+  std::memcpy(records_[j], records_[i], sizeof(double) * std::size_t(columns_));
+}
+
+void FixBondlawState::set_arrays(int i) { std::memset(records_[i], 0, sizeof(double) * std::size_t(columns_)); }
+
+int FixBondlawState::pack_exchange(int i, double *buf) {
+  std::memcpy(buf, records_[i], sizeof(double) * std::size_t(columns_));
+  return columns_;
+}
+
+int FixBondlawState::unpack_exchange(int nlocal, double *buf) {
+  std::memcpy(records_[nlocal], buf, sizeof(double) * std::size_t(columns_));
+  return columns_;
+}
+
+int FixBondlawState::pack_restart(int i, double *buf) {
+  buf[0] = columns_ + 1;
+  std::memcpy(buf + 1, records_[i], sizeof(double) * std::size_t(columns_));
+  return columns_ + 1;
+}
+
+void FixBondlawState::unpack_restart(int nlocal, int nth) {
+  double **extra = atom->extra;
+  int m = 0;  // skip the values of the fixes before this one
+  for (int i = 0; i < nth; ++i) m += static_cast<int>(extra[nlocal][m]);
+  if (static_cast<int>(extra[nlocal][m]) != columns_ + 1)
+    fail_one(error, "fix bondlaw/state: the restart file's records have " +
+                        std::to_string(static_cast<int>(extra[nlocal][m]) - 1) + " values per atom, this run " +
+                        std::to_string(columns_) + " (bonds per atom or the record layout changed)");
+  std::memcpy(records_[nlocal], &extra[nlocal][m + 1], sizeof(double) * std::size_t(columns_));
+}
+
+int FixBondlawState::size_restart(int) { return columns_ + 1; }
+int FixBondlawState::maxsize_restart() { return columns_ + 1; }
+
+void FixBondlawState::write_data_section_size(int, int &, int &) {
+  fail_all(error, "write_data cannot keep the bonds' state (fix bondlaw/state): LAMMPS 2021 cannot read a fix's "
+                  "per-atom array back from a data file. Use write_restart to continue exactly, or "
+                  "'write_data FILE nofix' for positions and bonds only (read back, every bond forms again, "
+                  "stress-free where it then is)");
+}
+
+double FixBondlawState::memory_usage() { return double(rows_) * columns_ * sizeof(double); }
+
+// ---- compute bondlaw/local ----
+
+ComputeBondlawLocal::ComputeBondlawLocal(LAMMPS *lmp, int narg, char **arg) : Compute(lmp, narg, arg) {
+  if (narg < 4) fail_all(error, "compute bondlaw/local: expected 'compute ID group bondlaw/local value ...'");
+  static const std::pair<const char *, Value> names[] = {
+      {"atom1", Value::atom1}, {"atom2", Value::atom2}, {"kind", Value::kind}, {"mode", Value::mode},
+      {"fn", Value::fn},       {"fs2", Value::fs2},     {"fr2", Value::fr2},   {"ft2", Value::ft2},
+      {"sum", Value::sum},     {"energy", Value::energy}};
+  for (int i = 3; i < narg; ++i) {
+    const auto it = std::find_if(std::begin(names), std::end(names),
+                                 [&](const auto &n) { return std::strcmp(n.first, arg[i]) == 0; });
+    if (it == std::end(names))
+      fail_all(error, std::string("compute bondlaw/local: unknown value '") + arg[i] +
+                          "'; values: atom1 atom2 kind mode fn fs2 fr2 ft2 sum energy");
+    values_.push_back(it->second);
+  }
+  local_flag = 1;
+  size_local_cols = values_.size() == 1 ? 0 : int(values_.size());
+}
+
+ComputeBondlawLocal::~ComputeBondlawLocal() = default;
+
+void ComputeBondlawLocal::init() {
+  if (!dynamic_cast<BondBondlaw *>(force->bond)) fail_all(error, "compute bondlaw/local needs bond_style bondlaw");
+}
+
+int ComputeBondlawLocal::count_or_fill(bool fill) {
+  auto *style = dynamic_cast<BondBondlaw *>(force->bond);
+  if (!style) fail_all(error, "compute bondlaw/local needs bond_style bondlaw");
+  int rows = 0;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int m = 0; m < atom->num_bond[i]; ++m) {
+      if (atom->bond_type[i][m] <= 0) continue;
+      const int j = atom->map(atom->bond_atom[i][m]);
+      if (j < 0 || !(mask[j] & groupbit)) continue;
+      if (!force->newton_bond && atom->tag[i] > atom->tag[j]) continue;  // the bond is on both atoms: once
+      const BondBondlaw::BondReport r = style->report(i, m);
+      if (!r.intact) continue;
+      if (fill) {
+        double *row = rows_[std::size_t(rows)];
+        for (std::size_t c = 0; c < values_.size(); ++c) {
+          double v = 0;
+          switch (values_[c]) {
+            case Value::atom1: v = double(r.atom1); break;
+            case Value::atom2: v = double(r.atom2); break;
+            case Value::kind: v = double(r.kind); break;
+            case Value::mode: v = double(r.failure.mode); break;
+            case Value::fn: v = r.failure.fn; break;
+            case Value::fs2: v = r.failure.fs2; break;
+            case Value::fr2: v = r.failure.fr2; break;
+            case Value::ft2: v = r.failure.ft2; break;
+            case Value::sum: v = r.failure.fs2 + r.failure.fr2 + r.failure.ft2; break;
+            case Value::energy: v = r.energy; break;
+          }
+          row[c] = v;
+        }
+      }
+      ++rows;
+    }
+  }
+  return rows;
+}
+
+void ComputeBondlawLocal::compute_local() {
+  invoked_local = update->ntimestep;
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->store_records();
+  const int rows = count_or_fill(false);
+  if (rows > capacity_) {
+    capacity_ = rows + rows / 4 + 16;
+    storage_.assign(std::size_t(capacity_) * values_.size(), 0.0);
+    rows_.resize(std::size_t(capacity_));
+    for (int r = 0; r < capacity_; ++r) rows_[std::size_t(r)] = &storage_[std::size_t(r) * values_.size()];
+  }
+  count_or_fill(true);
+  size_local_rows = rows;
+  vector_local = values_.size() == 1 ? storage_.data() : nullptr;
+  array_local = values_.size() == 1 ? nullptr : rows_.data();
+}
+
+double ComputeBondlawLocal::memory_usage() { return double(storage_.size() * sizeof(double)); }
+
+// ---- bond_style bondlaw ----
 
 BondBondlaw::BondBondlaw(LAMMPS *lmp) : Bond(lmp) {
   (*modify->fix_map)["bondlaw/prune"] = &make_prune_fix;
+  (*modify->fix_map)["bondlaw/state"] = &make_state_fix;
+  (*modify->compute_map)["bondlaw/local"] = &make_local_compute;
   writedata = 0;
   laws_.emplace_back();  // index 0: bond type 0 (broken) is never stepped
 }
@@ -104,55 +305,54 @@ void BondBondlaw::allocate() {
 }
 
 void BondBondlaw::settings(int narg, char **arg) {
-  if (narg % 2 != 0) fail_all(error, "bond_style bondlaw: keywords come in pairs 'keyword value'");
+  const std::string where = "bond_style bondlaw";
+  if (narg % 2 != 0) fail_all(error, where + ": keywords come in pairs 'keyword value'");
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
     const char *value = arg[i + 1];
-    if (key == "youngs") particle_.youngs_modulus = number(error, key, value);
-    else if (key == "stiffness_ratio") particle_.stiffness_ratio = number(error, key, value);
-    else if (key == "friction") particle_.friction = number(error, key, value);
-    else if (key == "contact_size") particle_.contact_size_factor = number(error, key, value);
-    else if (key == "crushing") particle_.crushing_factor = number(error, key, value);
-    else if (key == "crushed_fn") crushed_fn_ = number(error, key, value);
+    if (key == "youngs") particle_.youngs_modulus = number(error, where, key, value);
+    else if (key == "stiffness_ratio") particle_.stiffness_ratio = number(error, where, key, value);
+    else if (key == "friction") particle_.friction = number(error, where, key, value);
+    else if (key == "contact_size") particle_.contact_size_factor = number(error, where, key, value);
+    else if (key == "crushing") particle_.crushing_factor = number(error, where, key, value);
+    else if (key == "crushed_fn") crushed_fn_ = number(error, where, key, value);
     else if (key == "geometry") geometry_file_ = value;
     else if (key == "events") events_file_ = value;
-    else if (key == "flush") flush_every_ = std::max(1L, long(number(error, key, value)));
-    else fail_all(error, "bond_style bondlaw: unknown keyword '" + key + "'");
+    else if (key == "flush") flush_every_ = long(integer(error, where, key, value, 1, 1000000000));
+    else fail_all(error, where + ": unknown keyword '" + key + "'");
   }
   try {
     (void)bondlaw::ParticleParameters<double>(particle_);  // validate now, where the user typed it
     (void)bondlaw::PostFailureParameters<double>({.crushed_fn = crushed_fn_});
   } catch (const std::invalid_argument &e) {
-    fail_all(error, std::string("bond_style bondlaw: ") + e.what());
+    fail_all(error, where + ": " + e.what());
   }
 }
 
 void BondBondlaw::coeff(int narg, char **arg) {
+  const std::string where = "bond_coeff bondlaw";
   if (!allocated) allocate();
-  if (narg < 1) fail_all(error, "bond_coeff bondlaw: missing bond type");
+  if (narg < 1) fail_all(error, where + ": missing bond type");
   int lo = 1, hi = atom->nbondtypes;
-  if (std::strcmp(arg[0], "*") != 0) lo = hi = int(number(error, "bond type", arg[0]));
-  if (lo < 1 || hi > atom->nbondtypes)
-    fail_all(error, "bond_coeff bondlaw: bond type " + std::string(arg[0]) + " is outside [1, " +
-                          std::to_string(atom->nbondtypes) + "]");
+  if (std::strcmp(arg[0], "*") != 0) lo = hi = int(integer(error, where, "bond type", arg[0], 1, atom->nbondtypes));
   TypeCoefficients c;
   if (narg == 2 && std::strcmp(arg[1], "post_failure") == 0) {
     c.post_failure = true;
   } else if (narg == 6) {
-    c.youngs_modulus = number(error, "Eb", arg[1]);
-    c.poisson_ratio = number(error, "nu_b", arg[2]);
-    c.compressive_strength = number(error, "sigma_c", arg[3]);
-    c.tensile_strength = number(error, "sigma_t", arg[4]);
-    c.beta_b = number(error, "beta_b", arg[5]);
+    c.youngs_modulus = number(error, where, "Eb", arg[1]);
+    c.poisson_ratio = number(error, where, "nu_b", arg[2]);
+    c.compressive_strength = number(error, where, "sigma_c", arg[3]);
+    c.tensile_strength = number(error, where, "sigma_t", arg[4]);
+    c.beta_b = number(error, where, "beta_b", arg[5]);
     try {
       (void)c.material();  // validate now, where the user typed it
     } catch (const std::invalid_argument &e) {
-      fail_all(error, std::string("bond_coeff bondlaw: ") + e.what());
+      fail_all(error, where + ": " + e.what());
     }
     if (!(c.beta_b > 0 && c.beta_b <= 1))
-      fail_all(error, "bond_coeff bondlaw: beta_b = " + std::string(arg[5]) + " is invalid; valid range: (0, 1]");
+      fail_all(error, where + ": beta_b = " + std::string(arg[5]) + " is invalid; valid range: (0, 1]");
   } else {
-    fail_all(error, "bond_coeff bondlaw: expected 'T Eb nu_b sigma_c sigma_t beta_b' or 'T post_failure'");
+    fail_all(error, where + ": expected 'T Eb nu_b sigma_c sigma_t beta_b' or 'T post_failure'");
   }
   for (int t = lo; t <= hi; ++t) {
     coefficients_[std::size_t(t)] = c;
@@ -177,53 +377,135 @@ void BondBondlaw::build_laws() {
   }
 }
 
+// Lines 'atom1 atom2 Db Hb', nothing more ('#' starts a comment line); each pair once.
 void BondBondlaw::read_geometry() {
   geometry_.clear();
   if (geometry_file_.empty()) return;
   std::ifstream in(geometry_file_);
   if (!in) fail_all(error, "bond_style bondlaw: cannot read geometry file " + geometry_file_);
+  std::unordered_map<std::uint64_t, long> line_of;
   std::string line;
   long number_of_line = 0;
   while (std::getline(in, line)) {
     ++number_of_line;
-    if (line.empty() || line[0] == '#') continue;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = "bond_style bondlaw: " + geometry_file_ + " line " + std::to_string(number_of_line);
     std::istringstream fields(line);
-    long long a = 0, b = 0;
-    double Db = 0, Hb = 0;
-    if (!(fields >> a >> b >> Db >> Hb) || a <= 0 || b <= 0 || !(Db > 0) || !(Hb >= 0))
-      fail_all(error, "bond_style bondlaw: " + geometry_file_ + " line " + std::to_string(number_of_line) +
-                            ": expected 'atom1 atom2 Db Hb' with ids > 0, Db > 0, Hb >= 0");
-    geometry_[pair_key(tagint(a), tagint(b))] = {Db, Hb};
+    std::string token[4], extra;
+    if (!(fields >> token[0] >> token[1] >> token[2] >> token[3]) || (fields >> extra))
+      fail_all(error, where + ": expected exactly 'atom1 atom2 Db Hb', got '" + line + "'");
+    const long long limit = std::numeric_limits<tagint>::max();
+    const auto a = tagint(integer(error, where, "atom1", token[0].c_str(), 1, limit));
+    const auto b = tagint(integer(error, where, "atom2", token[1].c_str(), 1, limit));
+    const double Db = number(error, where, "Db", token[2].c_str()), Hb = number(error, where, "Hb", token[3].c_str());
+    if (a == b) fail_all(error, where + ": a bond needs two different atoms");
+    if (!(Db > 0) || !(Hb >= 0)) fail_all(error, where + ": expected Db > 0 and Hb >= 0 [m]");
+    const std::uint64_t key = pair_key(a, b);
+    if (const auto seen = line_of.find(key); seen != line_of.end())
+      fail_all(error, where + ": the pair " + token[0] + "-" + token[1] + " is given again (first on line " +
+                          std::to_string(seen->second) + ")");
+    line_of[key] = number_of_line;
+    geometry_[key] = {Db, Hb};
   }
+  if (in.bad()) fail_all(error, "bond_style bondlaw: error reading geometry file " + geometry_file_);
+}
+
+// Rank 0. An existing events file is continued: the events up to the present
+// step are kept, those of later steps (written by an earlier, longer run of
+// which this one is a continuation) dropped; the log says which.
+void BondBondlaw::open_events_file() {
+  namespace fs = std::filesystem;
+  const std::string name = "bond_style bondlaw: events file " + events_file_;
+  const bigint now = update->ntimestep;
+  std::error_code ec;
+  if (fs::is_regular_file(events_file_, ec) && fs::file_size(events_file_, ec) > 0) {
+    std::ifstream in(events_file_, std::ios::binary);
+    if (!in) fail_one(error, name + " exists but cannot be read");
+    std::string line;
+    if (!std::getline(in, line) || line != events_header)
+      fail_one(error, name + " exists and is not an events file of bond_style bondlaw (its first line is not '" +
+                          events_header + "'): remove it or name another file");
+    std::uintmax_t keep = std::uintmax_t(in.tellg());
+    long kept = 0, dropped = 0, number_of_line = 1;
+    bool later = false;
+    while (std::getline(in, line)) {
+      ++number_of_line;
+      const bool complete = !in.eof();  // the last line of a run cut short may lack its newline
+      long long step = -1;
+      const auto [end, error_code] = std::from_chars(line.data(), line.data() + line.size(), step);
+      if (error_code != std::errc{} || end == line.data() || (end != line.data() + line.size() && *end != ' '))
+        fail_one(error, name + " line " + std::to_string(number_of_line) + " does not start with a step: '" + line +
+                            "'");
+      if (complete && step <= now && !later) {
+        ++kept;
+        keep = std::uintmax_t(in.tellg());
+      } else if (step <= now && later) {
+        fail_one(error, name + " is not in step order at line " + std::to_string(number_of_line));
+      } else {
+        later = true;
+        ++dropped;
+      }
+    }
+    in.close();
+    fs::resize_file(events_file_, keep, ec);
+    if (ec) fail_one(error, name + ": cannot truncate it to the events up to step " + std::to_string(now) + ": " +
+                                ec.message());
+    events_ = std::fopen(events_file_.c_str(), "a");
+    if (!events_) fail_one(error, name + ": cannot append to it: " + std::strerror(errno));
+    utils::logmesg(lmp, name + ": continued at step " + std::to_string(now) + ": " + std::to_string(kept) +
+                            " earlier events kept, " + std::to_string(dropped) + " of later steps dropped\n");
+    return;
+  }
+  events_ = std::fopen(events_file_.c_str(), "w");
+  if (!events_) fail_one(error, name + ": cannot create it: " + std::strerror(errno));
+  write_events({});
+  utils::logmesg(lmp, name + ": new\n");
 }
 
 void BondBondlaw::init_style() {
+  if (update->whichflag == 2)
+    fail_all(error, "bond_style bondlaw cannot be used in minimize: each force evaluation would advance the "
+                    "bonds' history (their loads depend on the path, not on positions alone)");
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     fail_all(error, "bond_style bondlaw needs spheres with radius, omega and torque (atom_style hybrid sphere bond)");
   if (!comm->ghost_velocity) fail_all(error, "bond_style bondlaw needs 'comm_modify vel yes'");
+  // Checked when a run starts: other commands initialize too (create_bonds many needs lj 0 then).
+  const bool run_starts = update->whichflag == 1;
+  if (run_starts && (force->special_lj[1] != 1.0 || force->special_lj[2] != 1.0 || force->special_lj[3] != 1.0))
+    fail_all(error, "bond_style bondlaw needs 'special_bonds lj/coul 1 1 1' (have lj " +
+                        shortest(force->special_lj[1]) + " " + shortest(force->special_lj[2]) + " " +
+                        shortest(force->special_lj[3]) + "): bonded spheres keep their pair granular contact");
   build_laws();
   read_geometry();
 
-  // The per-bond records: a per-atom array of fix property/atom, which
-  // migrates with the atom, one slot of record_doubles per bond of the atom.
+  // The per-bond records: fix bondlaw/state, one slot of record_doubles per bond of the atom.
   const int columns = atom->bond_per_atom * record_doubles;
-  if (modify->find_fix(fix_id_) < 0)
-    modify->add_fix(fix_id_ + " all property/atom d2_bondlaw_state " + std::to_string(columns) + " ghost no");
-  if (modify->find_fix(prune_fix_id_) < 0) modify->add_fix(prune_fix_id_ + " all bondlaw/prune");
-  int is_double = 0, cols = 0;
-  state_index_ = atom->find_custom("bondlaw_state", is_double, cols);
-  if (state_index_ < 0 || !is_double || cols != columns)
-    fail_all(error, "bond_style bondlaw: per-atom array bondlaw_state missing or of the wrong size "
-                      "(bonds per atom changed since it was made?)");
-  if (comm->me == 0 && !events_file_.empty() && !events_) {
-    events_ = std::fopen(events_file_.c_str(), "w");
-    if (!events_) fail_one(error, "bond_style bondlaw: cannot write events file " + events_file_);
-    std::fprintf(events_, "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force\n");
-    std::fflush(events_);
+  int index = modify->find_fix(fix_id_);
+  if (index < 0) {
+    modify->add_fix(fix_id_ + " all bondlaw/state " + std::to_string(columns));
+    index = modify->find_fix(fix_id_);
   }
+  storage_ = dynamic_cast<FixBondlawState *>(modify->fix[index]);
+  if (!storage_ || storage_->columns() != columns)
+    fail_all(error, "bond_style bondlaw: fix " + fix_id_ + " is not the bonds' records (fix bondlaw/state with " +
+                        std::to_string(columns) + " columns): bonds per atom changed since it was made?");
+  if (modify->find_fix(prune_fix_id_) < 0) modify->add_fix(prune_fix_id_ + " all bondlaw/prune");
+  if (run_starts && comm->me == 0 && !settings_logged_) {  // what is in effect (also after read_restart)
+    settings_logged_ = true;
+    utils::logmesg(lmp, "bond_style bondlaw: youngs " + shortest(particle_.youngs_modulus) + " stiffness_ratio " +
+                            shortest(particle_.stiffness_ratio) + " friction " + shortest(particle_.friction) +
+                            " contact_size " + shortest(particle_.contact_size_factor) + " crushing " +
+                            shortest(particle_.crushing_factor) + " crushed_fn " + shortest(crushed_fn_) +
+                            " flush " + std::to_string(flush_every_) + " geometry " +
+                            (geometry_file_.empty() ? "(none)" : geometry_file_) + " events " +
+                            (events_file_.empty() ? "(none)" : events_file_) + "\n");
+  }
+  if (run_starts && comm->me == 0 && !events_file_.empty() && !events_) open_events_file();
 }
 
-void BondBondlaw::prune_broken_bonds() {
+void BondBondlaw::before_neighbor_build() {
+  ++builds_seen_;
   for (int i = 0; i < atom->nlocal; ++i) {
     int kept = 0;
     const int count = atom->num_bond[i];
@@ -251,7 +533,7 @@ int BondBondlaw::slot_of(int atom_index, tagint partner) const {
 }
 
 double *BondBondlaw::record_of(int atom_index, int slot) {
-  return atom->darray[state_index_][atom_index] + std::size_t(slot) * record_doubles;
+  return storage_->row(atom_index) + std::size_t(slot) * record_doubles;
 }
 
 // Bond n is no longer an intact bond: new_type 0 (broken) or the post-failure
@@ -263,9 +545,12 @@ void BondBondlaw::switch_type(int n, int new_type) {
   if (slot2_[std::size_t(n)] >= 0) atom->bond_type[bondlist[n][1]][slot2_[std::size_t(n)]] = new_type;
 }
 
+std::pair<int, int> BondBondlaw::ordered(int i, int j) const {
+  return atom->tag[i] > atom->tag[j] ? std::pair{j, i} : std::pair{i, j};
+}
+
 std::pair<int, int> BondBondlaw::spheres_of(int n) const {
-  const int i1 = neighbor->bondlist[n][0], i2 = neighbor->bondlist[n][1];
-  return atom->tag[i1] > atom->tag[i2] ? std::pair{i2, i1} : std::pair{i1, i2};
+  return ordered(neighbor->bondlist[n][0], neighbor->bondlist[n][1]);
 }
 
 BondBondlaw::Kinematics BondBondlaw::kinematics_of(int a, int b, double dt) const {
@@ -273,6 +558,10 @@ BondBondlaw::Kinematics BondBondlaw::kinematics_of(int a, int b, double dt) cons
   const double *radius = atom->radius;
   return bondlaw::contact_kinematics(vec(x[a]), vec(v[a]), vec(omega[a]), radius[a], vec(x[b]), vec(v[b]),
                                      vec(omega[b]), radius[b], dt);
+}
+
+bool BondBondlaw::bond_list_current() const {
+  return loaded_build_ == BuildKey{builds_seen_, neighbor->ncalls, neighbor->lastcall};
 }
 
 void BondBondlaw::load_bonds() {
@@ -344,14 +633,14 @@ void BondBondlaw::load_bonds() {
     view.set_bond(e, r.bond);
     gap_[e] = r.gap;
   }
-  loaded_build_ = neighbor->ncalls;
+  loaded_build_ = {builds_seen_, neighbor->ncalls, neighbor->lastcall};
   records_behind_ = false;
 }
 
 void BondBondlaw::store_records() {
   if (!records_behind_) return;
   int **bondlist = neighbor->bondlist;
-  if (std::size_t(neighbor->nbondlist) != bond_count_ || loaded_build_ != neighbor->ncalls)
+  if (std::size_t(neighbor->nbondlist) != bond_count_ || !bond_list_current())
     fail_one(error, "bond_style bondlaw: the bond list changed before the bonds' state was stored");
   const bondlaw::ContactView<double> view = bonds_.view();
   static_assert(offsetof(Record, state) == 0);  // the state leads the record; the constants stay as they are
@@ -370,6 +659,11 @@ void BondBondlaw::store_records() {
   records_behind_ = false;
 }
 
+void BondBondlaw::end_of_run() {
+  store_records();
+  flush_events();
+}
+
 void BondBondlaw::apply_loads(int a, int b, const bondlaw::SphereLoads<double> &sphere) {
   double **f = atom->f, **torque = atom->torque;
   const int nlocal = atom->nlocal, newton_bond = force->newton_bond;
@@ -383,17 +677,29 @@ void BondBondlaw::apply_loads(int a, int b, const bondlaw::SphereLoads<double> &
   }
 }
 
-void BondBondlaw::tally(int a, int b, const V &force1, double overlap, const Law::State &state,
-                        const Law::Bond &bond) {
+BondBondlaw::Loads BondBondlaw::loads_now(int type, const Law::State &state, const Law::Bond &bond,
+                                          const Kinematics &k) const {
+  Law::State s = state;
+  Loads loads;
+  const Law &law = laws_[std::size_t(type)];
+  if (coefficients_[std::size_t(type)].post_failure) law.step_in_place(s, k, loads);
+  else law.step_bond_in_place(s, bond, k, loads);
+  return loads;
+}
+
+double BondBondlaw::energy_of(int type, const Law::State &state, const Law::Bond &bond, const Kinematics &k) const {
+  if (type <= 0) return 0.0;
+  const bool post_failure = coefficients_[std::size_t(type)].post_failure;
+  const bondlaw::ContactEnergy<double> e =
+      laws_[std::size_t(type)].elastic_energy(state, post_failure ? nullptr : &bond, k.overlap, k.radius1, k.radius2);
+  // pair granular holds the unbonded springs beside a parallel bond; the rest is this style's.
+  return state.bond == bondlaw::BondState::parallel ? e.bond.total() : e.total();
+}
+
+void BondBondlaw::tally(int a, int b, const V &force1, double energy_of_bond) {
   const int nlocal = atom->nlocal;
   const double share = force->newton_bond ? 1.0 : 0.5 * ((a < nlocal) + (b < nlocal));
-  if (eflag_global && state.bond != bondlaw::BondState::none) {  // elastic energy of the bond springs
-    const double Fn = bond.normal_stiffness * (overlap - state.reference_overlap);
-    double e = Fn * Fn / bond.normal_stiffness + bondlaw::squared_norm(state.bond_shear_force) / bond.shear_stiffness;
-    e += bondlaw::squared_norm(state.bond_rolling_moment) / bond.rolling_stiffness;
-    e += state.bond_twisting_moment * state.bond_twisting_moment / bond.twisting_stiffness;
-    energy += 0.5 * e * share;
-  }
+  if (eflag_global) energy += energy_of_bond * share;
   if (vflag_global) {  // (x_a - x_b) (x) force on a, as ev_tally does for a central bond
     double **x = atom->x;
     const V d = vec(x[a]) - vec(x[b]);
@@ -429,23 +735,59 @@ void BondBondlaw::compute_setup() {
     if (type <= 0) continue;
     const int a = sphere1_[std::size_t(n)], b = sphere2_[std::size_t(n)];
     const Kinematics k = kinematics_of(a, b, 0.0);
-    Law::State state = view.state(std::size_t(n));
+    const Law::State state = view.state(std::size_t(n));
     const Law::Bond bond = view.bond(std::size_t(n));
-    const Law &law = laws_[std::size_t(type)];
-    Loads loads;
-    if (coefficients_[std::size_t(type)].post_failure) law.step_in_place(state, k, loads);
-    else law.step_bond_in_place(state, bond, k, loads);
-    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(loads, k);
+    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(loads_now(type, state, bond, k), k);
     apply_loads(a, b, sphere);
-    if (evflag) tally(a, b, sphere.force1, k.overlap, state, bond);
+    if (evflag) tally(a, b, sphere.force1, eflag_global ? energy_of(type, state, bond, k) : 0.0);
   }
 }
 
-// Bonds [start, start + count) of the bond list, one step: the spheres'
-// kinematics (one vectorized loop that gathers the atoms' rows), the
-// library's batched bond step, the scalar post-failure contacts, each
-// sphere's torque (vectorized), then the loads added to the atoms in
-// bond-list order.
+// At a run's setup, once for each time step: dt against the critical step
+// of the stiffest single bond (bondlaw::critical_time_step; solid spheres,
+// lever arms R - un/2). Collective.
+void BondBondlaw::check_time_step() {
+  if (update->dt == checked_time_step_) return;  // each time step once
+  checked_time_step_ = update->dt;
+  const bondlaw::ContactView<double> view = bonds_.view();
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  double local[2] = {std::numeric_limits<double>::infinity(), 0};  // critical step, bond id pair of it
+  for (int n = 0; n < neighbor->nbondlist; ++n) {
+    const int type = neighbor->bondlist[n][2];
+    if (type <= 0 || coefficients_[std::size_t(type)].post_failure || !rmass) continue;
+    const int a = sphere1_[std::size_t(n)], b = sphere2_[std::size_t(n)];
+    const Law::State state = view.state(std::size_t(n));
+    const Law::Bond bond = view.bond(std::size_t(n));
+    const Law &law = laws_[std::size_t(type)];
+    const double overlap = kinematics_of(a, b, 0.0).overlap;
+    const bondlaw::ContactStiffness<double> k = law.stiffness(state, &bond, radius[a], radius[b]);
+    const auto inertia = [&](int i) {
+      return bondlaw::SphereInertia<double>{rmass[i], 0.4 * rmass[i] * radius[i] * radius[i], radius[i] - overlap / 2};
+    };
+    const double dt = bondlaw::critical_time_step(k.normal, k.shear, k.rolling, k.twisting, inertia(a), inertia(b)).min();
+    if (dt < local[0]) local[0] = dt, local[1] = double(pair_key(atom->tag[a], atom->tag[b]));
+  }
+  struct {
+    double value;
+    int rank;
+  } mine{local[0], comm->me}, lowest{};
+  MPI_Allreduce(&mine, &lowest, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  double pair = local[1];
+  MPI_Bcast(&pair, 1, MPI_DOUBLE, lowest.rank, world);
+  if (comm->me != 0 || !std::isfinite(lowest.value)) return;
+  const double ratio = update->dt / lowest.value;
+  const auto key = std::uint64_t(pair);
+  const std::string bond_name = std::to_string(key >> 32) + "-" + std::to_string(key & 0xffffffffu);
+  const std::string text = "bond_style bondlaw: time step " + shortest(update->dt) + " s is " + shortest(ratio) +
+                           " of the critical step " + shortest(lowest.value) + " s of the stiffest bond (" +
+                           bond_name + ")";
+  if (ratio > time_step_fraction)
+    error->warning(FLERR, text + ", above " + shortest(time_step_fraction) +
+                              ": a sphere feels all its bonds at once, the run may be unstable");
+  else
+    utils::logmesg(lmp, text + "\n");
+}
+
 void BondBondlaw::step_block(int start, int count, double dt) {
   int **bondlist = neighbor->bondlist;
   // LAMMPS's per-atom arrays are contiguous rows: index them from their first element.
@@ -565,14 +907,18 @@ void BondBondlaw::step_block(int start, int count, double dt) {
     for (int j = 0; j < count; ++j) {
       if (types[j] <= 0) continue;
       const auto e = std::size_t(j);
-      tally(sphere1[j], sphere2[j], -V{l_column[0][j], l_column[1][j], l_column[2][j]}, k_column[3][j],
-            contacts.state(e), contacts.bond(e));
+      Kinematics k;
+      k.overlap = k_column[3][j];
+      k.radius1 = k_column[13][j];
+      k.radius2 = k_column[14][j];
+      tally(sphere1[j], sphere2[j], -V{l_column[0][j], l_column[1][j], l_column[2][j]},
+            eflag_global ? energy_of(types[j], contacts.state(e), contacts.bond(e), k) : 0.0);
     }
 }
 
 void BondBondlaw::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
-  if (neighbor->ncalls != loaded_build_) {
+  if (!bond_list_current()) {
     if (records_behind_)
       fail_one(error, "bond_style bondlaw: the bond list was rebuilt before the bonds' state was stored "
                       "(fix " + prune_fix_id_ + " missing?)");
@@ -580,6 +926,7 @@ void BondBondlaw::compute(int eflag, int vflag) {
   }
   if (update->setupflag) {
     compute_setup();
+    check_time_step();
     return;
   }
   const int nbondlist = neighbor->nbondlist;
@@ -587,8 +934,10 @@ void BondBondlaw::compute(int eflag, int vflag) {
     step_block(start, std::min(block, nbondlist - start), update->dt);
   records_behind_ = nbondlist > 0;
   const bigint step = update->ntimestep;
-  if (step == output->next_restart || step == output->next_dump_any) store_records();  // output reads the records
-  if (step % flush_every_ == 0 || step == update->laststep) flush_events();
+  // A restart file written this step must agree with the events file: both as of this step.
+  const bool restart_step = step == output->next_restart;
+  if (restart_step || step == output->next_dump_any) store_records();  // output reads the records
+  if (restart_step || step % flush_every_ == 0 || step == update->laststep) flush_events();
 }
 
 // Gathers every rank's events to rank 0, which writes them sorted by (step, atom1, atom2). Collective.
@@ -608,30 +957,43 @@ void BondBondlaw::flush_events() {
   MPI_Allreduce(&pruned_, &pruned, 1, MPI_LONG, MPI_SUM, world);
   atom->nbonds -= force->newton_bond ? pruned : pruned / 2;
   pruned_ = 0;
-  if (comm->me != 0 || !events_) return;
+  if (comm->me != 0 || !events_ || all.empty()) return;
   std::sort(all.begin(), all.end(), [](const Event &p, const Event &q) {
     return std::tie(p.step, p.tag1, p.tag2) < std::tie(q.step, q.tag1, q.tag2);
   });
-  for (const Event &e : all)
-    std::fprintf(events_, "%.0f %.0f %.0f %s %s %.17g %.17g %.17g %.17g %.17g\n", e.step, e.tag1, e.tag2,
-                 bondlaw::to_string(bondlaw::FailureMode(int(e.mode))),
-                 e.type == double(bondlaw::BondType::serial) ? "serial" : "parallel", e.fn, e.fs2, e.fr2, e.ft2,
-                 e.normal_force);
-  std::fflush(events_);
+  write_events(all);
+}
+
+// Rank 0: the events (the header when there are none yet), flushed; a failed write stops the run.
+void BondBondlaw::write_events(const std::vector<Event> &events) {
+  bool ok = true;
+  if (events.empty()) ok = std::fprintf(events_, "%s\n", events_header) > 0;
+  for (const Event &e : events)
+    ok = ok && std::fprintf(events_, "%.0f %.0f %.0f %s %s %.17g %.17g %.17g %.17g %.17g\n", e.step, e.tag1, e.tag2,
+                            bondlaw::to_string(bondlaw::FailureMode(int(e.mode))),
+                            e.type == double(bondlaw::BondType::serial) ? "serial" : "parallel", e.fn, e.fs2, e.fr2,
+                            e.ft2, e.normal_force) > 0;
+  ok = ok && std::fflush(events_) == 0 && !std::ferror(events_);
+  if (!ok)
+    fail_one(error, "bond_style bondlaw: cannot write events file " + events_file_ + ": " + std::strerror(errno));
 }
 
 double BondBondlaw::equilibrium_distance(int) { return 0.0; }  // spheres of any radius: no single rest length
 
 void BondBondlaw::write_restart(FILE *fp) {
+  write_restart_settings(fp);
+  bool ok = true;
   for (std::size_t t = 1; t < coefficients_.size(); ++t) {
     const TypeCoefficients &c = coefficients_[t];
     const double row[6] = {c.youngs_modulus, c.poisson_ratio, c.compressive_strength, c.tensile_strength, c.beta_b,
                            c.post_failure ? 1.0 : 0.0};
-    std::fwrite(row, sizeof(double), 6, fp);
+    ok = ok && std::fwrite(row, sizeof(double), 6, fp) == 6;
   }
+  if (!ok) fail_one(error, std::string("bond_style bondlaw: cannot write the restart file: ") + std::strerror(errno));
 }
 
 void BondBondlaw::read_restart(FILE *fp) {
+  read_restart_settings(fp);
   allocate();
   std::vector<double> rows(std::size_t(atom->nbondtypes) * 6);
   if (comm->me == 0 && std::fread(rows.data(), sizeof(double), rows.size(), fp) != rows.size())
@@ -644,26 +1006,89 @@ void BondBondlaw::read_restart(FILE *fp) {
   }
 }
 
+// Rank 0 writes; the layout: the mark, the record size, the settings, then
+// the geometry and events file names (length, characters).
 void BondBondlaw::write_restart_settings(FILE *fp) {
-  const double row[7] = {particle_.youngs_modulus,      particle_.stiffness_ratio, particle_.friction,
-                         particle_.contact_size_factor, particle_.crushing_factor, crushed_fn_,
-                         double(flush_every_)};
-  std::fwrite(row, sizeof(double), 7, fp);
+  const double row[restart_settings] = {particle_.youngs_modulus,      particle_.stiffness_ratio, particle_.friction,
+                                        particle_.contact_size_factor, particle_.crushing_factor, crushed_fn_,
+                                        double(flush_every_)};
+  const int layout = record_doubles;
+  bool ok = std::fwrite(restart_magic, 1, sizeof restart_magic, fp) == sizeof restart_magic &&
+            std::fwrite(&layout, sizeof layout, 1, fp) == 1 &&
+            std::fwrite(row, sizeof(double), restart_settings, fp) == std::size_t(restart_settings);
+  for (const std::string *name : {&geometry_file_, &events_file_}) {
+    const int length = int(name->size());
+    ok = ok && std::fwrite(&length, sizeof length, 1, fp) == 1 &&
+         std::fwrite(name->data(), 1, name->size(), fp) == name->size();
+  }
+  if (!ok) fail_one(error, std::string("bond_style bondlaw: cannot write the restart file: ") + std::strerror(errno));
 }
 
 void BondBondlaw::read_restart_settings(FILE *fp) {
-  double row[7] = {};
-  if (comm->me == 0 && std::fread(row, sizeof(double), 7, fp) != 7)
-    fail_one(error, "bond_style bondlaw: truncated restart file");
-  MPI_Bcast(row, 7, MPI_DOUBLE, 0, world);
+  char magic[sizeof restart_magic] = {};
+  int layout = 0;
+  double row[restart_settings] = {};
+  if (comm->me == 0) {
+    if (std::fread(magic, 1, sizeof magic, fp) != sizeof magic || std::memcmp(magic, restart_magic, sizeof magic) != 0)
+      fail_one(error, "bond_style bondlaw: the restart file was written by another version of the bond style");
+    if (std::fread(&layout, sizeof layout, 1, fp) != 1 ||
+        std::fread(row, sizeof(double), restart_settings, fp) != std::size_t(restart_settings))
+      fail_one(error, "bond_style bondlaw: truncated restart file");
+    if (layout != record_doubles)
+      fail_one(error, "bond_style bondlaw: the restart file's bond records have " + std::to_string(layout) +
+                          " values, this build's " + std::to_string(record_doubles) +
+                          " (another number type or feature set)");
+  }
+  MPI_Bcast(row, restart_settings, MPI_DOUBLE, 0, world);
   particle_ = {row[0], row[1], row[2], row[3], row[4]};
   crushed_fn_ = row[5];
   flush_every_ = long(row[6]);
+  for (std::string *name : {&geometry_file_, &events_file_}) {
+    int length = 0;
+    if (comm->me == 0 && (std::fread(&length, sizeof length, 1, fp) != 1 || length < 0 || length > 1 << 20))
+      fail_one(error, "bond_style bondlaw: truncated restart file");
+    MPI_Bcast(&length, 1, MPI_INT, 0, world);
+    name->assign(std::size_t(length), '\0');
+    if (comm->me == 0 && std::fread(name->data(), 1, name->size(), fp) != name->size())
+      fail_one(error, "bond_style bondlaw: truncated restart file");
+    MPI_Bcast(name->data(), length, MPI_CHAR, 0, world);
+  }
 }
 
-// The loads of a bond depend on its history, not on the distance alone.
-double BondBondlaw::single(int, double, int, int, double &fforce) {
+double BondBondlaw::single(int type, double rsq, int i, int j, double &fforce) {
   fforce = 0.0;
-  fail_all(error, "bond_style bondlaw has no single(): its loads depend on each bond's history "
-                    "(use the events file or compute bond/local with other quantities)");
+  if (type <= 0 || !storage_) return 0.0;
+  store_records();  // the records as of this step
+  int owner = i, slot = slot_of(i, atom->tag[j]);
+  if (slot < 0 && j < atom->nlocal) owner = j, slot = slot_of(j, atom->tag[i]);
+  if (slot < 0) return 0.0;
+  Record r;
+  std::memcpy(static_cast<void *>(&r), record_of(owner, slot), sizeof r);
+  if (r.formed == 0.0) return 0.0;  // not computed yet: no history, no load
+  const auto [a, b] = ordered(i, j);
+  const Kinematics k = kinematics_of(a, b, 0.0);
+  const Loads loads = loads_now(type, r.state, r.bond, k);
+  const V on_i = i == a ? -loads.force : loads.force;
+  double **x = atom->x;
+  if (rsq > 0) fforce = bondlaw::dot(on_i, vec(x[i]) - vec(x[j])) / rsq;
+  return energy_of(type, r.state, r.bond, k);
+}
+
+BondBondlaw::BondReport BondBondlaw::report(int atom_index, int slot) {
+  BondReport out;
+  const int type = atom->bond_type[atom_index][slot];
+  const int partner = atom->map(atom->bond_atom[atom_index][slot]);
+  if (type <= 0 || coefficients_[std::size_t(type)].post_failure || partner < 0) return out;
+  Record r;
+  std::memcpy(static_cast<void *>(&r), record_of(atom_index, slot), sizeof r);
+  if (r.formed == 0.0 || r.state.bond == bondlaw::BondState::none) return out;
+  const auto [a, b] = ordered(atom_index, partner);
+  const Kinematics k = kinematics_of(a, b, 0.0);
+  out.atom1 = atom->tag[a];
+  out.atom2 = atom->tag[b];
+  out.kind = r.state.bond;
+  out.failure = laws_[std::size_t(type)].bond_failure(r.state, r.bond, k.overlap);
+  out.energy = energy_of(type, r.state, r.bond, k);
+  out.intact = true;
+  return out;
 }

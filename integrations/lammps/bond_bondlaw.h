@@ -3,18 +3,20 @@
 // the series springs (serial bonds), coupled failure every step, Modification
 // 1 for serial bonds, breakage events gathered to one file. The unbonded
 // contact is LAMMPS's pair granular (integrations/lammps/README.md maps it to
-// Table 1). Per-bond state lives in a per-atom array of fix property/atom, so
-// it migrates with its atom across MPI ranks. Between neighbour-list builds
-// the style steps its own structure-of-arrays copy of the bonds in bond-list
-// order (the library's batched path) and writes it back to the per-atom
-// records before atoms move (fix bondlaw/prune's pre_exchange), before
-// restart and dump output, and at the end of each run.
+// Table 1). Per-bond state lives in per-atom records (fix bondlaw/state), so
+// it migrates with its atom across MPI ranks and goes into restart files.
+// Between neighbour-list builds the style steps its own structure-of-arrays
+// copy of the bonds in bond-list order (the library's batched path) and
+// writes it back to the records before atoms move (fix bondlaw/prune's
+// pre_exchange), before restart, dump and per-bond output, and at the end of
+// each run.
 //
 //   bond_style bondlaw [youngs Ep] [stiffness_ratio xi] [friction mu]
 //                      [contact_size beta_c] [crushing f_c] [crushed_fn f]
 //                      [geometry FILE] [events FILE] [flush N]
 //   bond_coeff T Eb nu_b sigma_c sigma_t beta_b    (a bond type)
 //   bond_coeff T post_failure                      (broken serial bonds under Modification 1)
+//   compute ID group bondlaw/local value ...       (per-bond state: atom1 atom2 kind mode fn fs2 fr2 ft2 sum energy)
 #pragma once
 
 #include <bondlaw/bondlaw.hpp>
@@ -26,6 +28,7 @@
 #include <vector>
 
 #include "bond.h"
+#include "compute.h"
 #include "fix.h"
 
 namespace LAMMPS_NS {
@@ -42,13 +45,17 @@ class BondBondlaw : public Bond {
   void init_style() override;
   void compute(int eflag, int vflag) override;
   double equilibrium_distance(int type) override;
+  // The restart file keeps the settings (LAMMPS calls only these two for a
+  // bond style: they write and read the settings themselves) and the types.
   void write_restart(FILE *fp) override;
   void read_restart(FILE *fp) override;
   void write_restart_settings(FILE *fp) override;
   void read_restart_settings(FILE *fp) override;
+  // Bond i-j now: its elastic energy; fforce times (x_i - x_j) is the force's
+  // component along the line of centres on atom i (compute bond/local).
   double single(int type, double rsq, int i, int j, double &fforce) override;
 
-  // One bond's history as stored in the per-atom array, one slot per bond of the atom.
+  // One bond's history as stored in the per-atom records, one slot per bond of the atom.
   struct Record {
     bondlaw::ContactState<double> state;
     bondlaw::BondConstants<double> bond;
@@ -58,14 +65,28 @@ class BondBondlaw : public Bond {
   static constexpr int record_doubles = int(sizeof(Record) / sizeof(double));
   static_assert(sizeof(Record) % sizeof(double) == 0);
 
-  // Drops switched-off bonds (type <= 0) from the owned atoms' bond lists,
-  // with their records, before LAMMPS rebuilds its bond list: its all-bonds
-  // builder would otherwise stop on a broken bond whose atoms drifted apart.
-  void prune_broken_bonds();
+  // Before each neighbour build: drops switched-off bonds (type <= 0) from
+  // the owned atoms' bond lists, with their records (LAMMPS's all-bonds
+  // builder would otherwise stop on a broken bond whose atoms drifted
+  // apart), and marks the bond-list copy for reloading.
+  void before_neighbor_build();
 
   // Writes the bond-list copy of the states back to the per-atom records
   // (a no-op when they are current). Called before atoms migrate or sort.
   void store_records();
+
+  // At the end of each run: the records stored, the events written (collective).
+  void end_of_run();
+
+  // What compute bondlaw/local reports of the bond in slot `slot` of local atom `atom`.
+  struct BondReport {
+    tagint atom1 = 0, atom2 = 0;  // atom1 < atom2
+    bondlaw::BondState kind = bondlaw::BondState::none;
+    bondlaw::FailureDiagnostics<double> failure;
+    double energy = 0;
+    bool intact = false;  // false: not an intact bond (switched off, post-failure, or not yet formed)
+  };
+  BondReport report(int atom, int slot);
 
  private:
   // Material of one bond type (bond_coeff), or the post-failure marker.
@@ -88,28 +109,42 @@ class BondBondlaw : public Bond {
   using Loads = bondlaw::ContactLoads<double>;
   using Kinematics = bondlaw::ContactKinematics<double>;
   static constexpr int block = 128;  // bonds per batch: its columns fit in L1
+  // At setup the style warns when dt exceeds this fraction of the stiffest
+  // single bond's critical step: a sphere with ~6 bonds feels ~6 times the
+  // stiffness, which lowers the stable step by sqrt(6) ~ 2.4 (README).
+  static constexpr double time_step_fraction = 0.4;
 
   void allocate();
   void build_laws();
   void read_geometry();
+  void open_events_file();
   int slot_of(int atom, tagint partner) const;
   double *record_of(int atom, int slot);
   void switch_type(int n, int new_type);
   void flush_events();
+  void write_events(const std::vector<Event> &events);
   // Sphere 1 of bond n: the atom with the smaller id, so that every rank and
   // every copy of the bond (newton_bond off) computes the same numbers. Kept
   // per bond in sphere1_, sphere2_ when the bond-list copy is loaded.
   std::pair<int, int> spheres_of(int n) const;
+  std::pair<int, int> ordered(int i, int j) const;
   Kinematics kinematics_of(int a, int b, double dt) const;
+  // The bond list is the one the copy was loaded from.
+  bool bond_list_current() const;
   // Fills the bond-list copy from the records (bonds seen the first time are formed).
   void load_bonds();
   void compute_setup();
+  void check_time_step();
   void step_block(int start, int count, double dt);
+  // The loads of a bond (or post-failure contact) of this type and state at k, the state unchanged.
+  Loads loads_now(int type, const Law::State &state, const Law::Bond &bond, const Kinematics &k) const;
+  // The elastic energy the style accounts for: the bond springs of a
+  // parallel bond, the whole contact of a serial one or of a post-failure contact.
+  double energy_of(int type, const Law::State &state, const Law::Bond &bond, const Kinematics &k) const;
   // Adds a bond's loads to its spheres a (sphere 1) and b.
   void apply_loads(int a, int b, const bondlaw::SphereLoads<double> &sphere);
   // The bond's elastic energy and virial, when asked for.
-  void tally(int a, int b, const bondlaw::Vec3<double> &force1, double overlap, const Law::State &state,
-             const Law::Bond &bond);
+  void tally(int a, int b, const bondlaw::Vec3<double> &force1, double energy);
   void report_breakage(int n, const Law::Event &event, const Law::State &after);
 
   bondlaw::ParticleParameters<double>::Values particle_{};
@@ -122,21 +157,29 @@ class BondBondlaw : public Bond {
   std::unordered_map<std::uint64_t, std::pair<double, double>> geometry_;  // (tag, tag) -> (Db, Hb)
   std::vector<Event> pending_;                                             // events not yet written
   FILE *events_ = nullptr;                                                 // rank 0 only
-  int state_index_ = -1;                                                   // the per-atom array
+  class FixBondlawState *storage_ = nullptr;                               // the per-atom records
   long pruned_ = 0;                                                        // bonds dropped since the last flush
+  double checked_time_step_ = 0;                                           // the dt last checked at setup
+  bool settings_logged_ = false;                                           // the settings in effect, in the log
   std::string fix_id_ = "BONDLAW_STATE", prune_fix_id_ = "BONDLAW_PRUNE";
 
   // The bond-list copy, entry n for bondlist[n]; valid while the bond list is
-  // the one of neighbour build number loaded_build_.
+  // the one of the build it was loaded after: our own count of builds
+  // (before_neighbor_build) with LAMMPS's, which it resets at each setup.
   bondlaw::ContactArrays<double> bonds_;  // room for more than bond_count_
   std::size_t bond_count_ = 0;
+  struct BuildKey {
+    bigint ours = 0, ncalls = -1, lastcall = -1;
+    bool operator==(const BuildKey &) const = default;
+  };
+  BuildKey loaded_build_{-1, -1, -1};
+  bigint builds_seen_ = 0;
   // The record's slot in the bond arrays of bondlist[n][0] (its owner) and of
   // bondlist[n][1] (newton_bond off with both atoms here; else -1).
   std::vector<int> slot1_, slot2_;
   std::vector<tagint> tag1_;  // bondlist[n][0]'s id: stores into the records check that atoms did not move
   std::vector<int> sphere1_, sphere2_;  // spheres_of(n), read by every use after the load
   std::vector<double> gap_;         // Hb
-  bigint loaded_build_ = -1;
   bool records_behind_ = false;     // steps taken since the records were last written
   Law step_law_;                    // steps every intact bond (the materials enter make_bond only)
   // One batch: the torques on spheres 1 and 2, the kinematics
@@ -149,9 +192,39 @@ class BondBondlaw : public Bond {
   std::uint8_t batch_flags_[block] = {};
 };
 
+// fix bondlaw/state (added by bond_style bondlaw): the per-atom records, one
+// per bond slot of each atom. They migrate and sort with their atoms and go
+// into restart files. write_data refuses them (LAMMPS 2021 cannot read a
+// fix's per-atom array back from a data file): `write_data FILE nofix`
+// leaves them out, write_restart keeps them exactly.
+class FixBondlawState : public Fix {
+ public:
+  FixBondlawState(LAMMPS *lmp, int narg, char **arg);
+  ~FixBondlawState() override;
+  int setmask() override { return 0; }
+  void grow_arrays(int nmax) override;
+  void copy_arrays(int i, int j, int delflag) override;
+  void set_arrays(int i) override;
+  int pack_exchange(int i, double *buf) override;
+  int unpack_exchange(int nlocal, double *buf) override;
+  int pack_restart(int i, double *buf) override;
+  void unpack_restart(int nlocal, int nth) override;
+  int size_restart(int nlocal) override;
+  int maxsize_restart() override;
+  void write_data_section_size(int section, int &rows, int &columns) override;
+  double memory_usage() override;
+
+  int columns() const { return columns_; }
+  double *row(int atom) { return records_[atom]; }
+
+ private:
+  int columns_ = 0, rows_ = 0;
+  double **records_ = nullptr;
+};
+
 // fix bondlaw/prune (added by bond_style bondlaw): store_records() before
-// atoms migrate and at the end of each run, prune_broken_bonds() before each
-// neighbour build. A fix that migrates atoms in its pre_exchange (fix
+// atoms migrate and at the end of each run, before_neighbor_build() before
+// each neighbour build. A fix that migrates atoms in its pre_exchange (fix
 // balance) must come after it: declare `fix BONDLAW_PRUNE all bondlaw/prune` first.
 class FixBondlawPrune : public Fix {
  public:
@@ -164,7 +237,32 @@ class FixBondlawPrune : public Fix {
   void setup_pre_neighbor() override { pre_neighbor(); }
   void pre_neighbor() override;
   void min_pre_neighbor() override { pre_neighbor(); }
-  void post_run() override { pre_exchange(); }
+  void post_run() override;
+};
+
+// compute ID group bondlaw/local value ...: one row per intact bond of the
+// group (both atoms in it), the values chosen from
+//   atom1 atom2   the atom ids (atom1 < atom2)
+//   kind          1 parallel, 2 serial
+//   mode          what the next failure check finds: 0 intact, 1 compression, 2 tension, 3 coupled
+//   fn fs2 fr2 ft2  Eq. 13's terms now (fn in (0, 1) intact; fs2 + fr2 + ft2 = 1 breaks)
+//   sum           fs2 + fr2 + ft2
+//   energy        the bond's elastic energy [J] (as single() and the style's energy)
+class ComputeBondlawLocal : public Compute {
+ public:
+  ComputeBondlawLocal(LAMMPS *lmp, int narg, char **arg);
+  ~ComputeBondlawLocal() override;
+  void init() override;
+  void compute_local() override;
+  double memory_usage() override;
+
+ private:
+  enum class Value { atom1, atom2, kind, mode, fn, fs2, fr2, ft2, sum, energy };
+  int count_or_fill(bool fill);
+  std::vector<Value> values_;
+  std::vector<double> storage_;
+  std::vector<double *> rows_;
+  int capacity_ = 0;
 };
 
 }  // namespace LAMMPS_NS

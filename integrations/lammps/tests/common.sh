@@ -1,0 +1,99 @@
+# Shared by the LAMMPS test scripts (sourced): running the driver, decks
+# with other run commands, and the comparisons of stress histories and
+# breakage events. Each comparison prints one line and returns nonzero
+# when it fails; `check` counts the failures.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+failures=0
+check() {  # command...: run it, count a failure
+  "$@" || { echo "FAIL: $*"; failures=$((failures + 1)); }
+}
+finish() {
+  echo "$failures failure(s)"
+  [ "$failures" -eq 0 ]
+}
+
+# lmp NAME RANKS DECK [-var ...]: runs the deck with output directory NAME
+# (created; log in NAME/log.lammps); returns LAMMPS's status.
+lmp() {
+  local name=$1 ranks=$2 deck=$3
+  shift 3
+  mkdir -p "$name"
+  local launch=("$mpiexec" --oversubscribe -np "$ranks")
+  [ "$ranks" = 1 ] && launch=()  # a singleton MPI process: no launcher start-up
+  "${launch[@]}" "$lmp_bondlaw" -in "$deck" -var out "$name" "$@" -log "$name/log.lammps" -screen none \
+    >"$name/screen.txt" 2>&1
+}
+
+# with_runs DECK OUT COMMANDS: DECK with its last line (the run command) replaced by COMMANDS.
+with_runs() {
+  local deck=$1 out=$2 commands=$3
+  [[ "$(tail -n 1 "$deck")" == run* ]] || { echo "with_runs: $deck does not end with its run command"; return 1; }
+  { head -n -1 "$deck"; printf '%s\n' "$commands"; } >"$out"
+}
+
+# same_stress REF OTHER TOLERANCE STEP...: the stress rows of OTHER at these
+# steps (every row of a step: the end of one run and the setup of the next)
+# within TOLERANCE of REF's, relative.
+same_stress() {
+  local ref=$1 other=$2 tolerance=$3
+  shift 3
+  awk -v tol="$tolerance" -v steps="$*" -v name="$other" '
+    BEGIN { n = split(steps, s, " "); for (i = 1; i <= n; ++i) want[s[i]] = 1 }
+    FNR == NR { if (!($1 in ref)) ref[$1] = $2; next }
+    ($1 in want) {
+      if (!($1 in ref)) { print name ": step " $1 " missing from the reference"; bad = 1; next }
+      d = $2 - ref[$1]; if (d < 0) d = -d; r = ref[$1] < 0 ? -ref[$1] : ref[$1]
+      if (d / r > worst) worst = d / r
+      seen[$1] = 1
+    }
+    END {
+      for (k in want) if (!(k in seen)) { print name ": no row at step " k; bad = 1 }
+      printf "%s: stress at steps %s within %.2e of the reference (allowed %s)\n", name, steps, worst, tol
+      exit bad || worst > tol }' "$ref" "$other"
+}
+
+# same_events REF OTHER TOLERANCE: the same breakages (step, atoms, mode,
+# type) in the same order, fn, fs2, fr2, ft2 within TOLERANCE; each once.
+same_events() {
+  local ref=$1 other=$2 tolerance=$3
+  if [ "$(wc -l <"$ref")" != "$(wc -l <"$other")" ]; then
+    echo "$other: $(($(wc -l <"$other") - 1)) events, the reference $(($(wc -l <"$ref") - 1))"
+    return 1
+  fi
+  paste -d' ' "$ref" "$other" | awk -v tol="$tolerance" -v name="$other" '
+    NR == 1 { next }
+    { if ($1 != $11 || $2 != $12 || $3 != $13 || $4 != $14 || $5 != $15) bad = 1
+      for (c = 6; c <= 9; c++) { d = $c - $(c + 10); if (d < 0) d = -d; if (d > worst) worst = d } }
+    END {
+      printf "%s: %d events, same steps, atoms and modes: %s; fn, fs2, fr2, ft2 within %.2e (allowed %s)\n",
+             name, NR - 1, bad ? "NO" : "yes", worst, tol
+      exit bad || NR < 4 || worst > tol }'
+}
+
+# same_bond_states REF OTHER TOLERANCE: two dumps of compute bondlaw/local
+# (atom1 atom2 kind fn fs2 fr2 ft2 sum energy): the same bonds, every value
+# within TOLERANCE of its column's largest magnitude.
+same_bond_states() {
+  local ref=$1 other=$2 tolerance=$3
+  paste -d' ' <(awk 'NR > 9' "$ref" | sort -k1,1n -k2,2n) <(awk 'NR > 9' "$other" | sort -k1,1n -k2,2n) |
+    awk -v tol="$tolerance" -v name="$other" '
+      { if ($1 != $10 || $2 != $11 || $3 != $12) bad = 1
+        for (c = 4; c <= 9; c++) { d = $c - $(c + 9); if (d < 0) d = -d; s = $c < 0 ? -$c : $c
+                                   if (s > scale[c]) scale[c] = s; if (d > diff[c]) diff[c] = d } }
+      END {
+        for (c = 4; c <= 9; c++) if (scale[c] > 0 && diff[c] / scale[c] > worst) worst = diff[c] / scale[c]
+        printf "%s: %d intact bonds, same bonds: %s; states within %.2e of each value'"'"'s scale (allowed %s)\n",
+               name, NR, bad ? "NO" : "yes", worst, tol
+        exit bad || NR < 10 || worst > tol }'
+}
+
+# expect_error NAME PATTERN: the run NAME stopped, its log or screen names the error.
+expect_error() {
+  local name=$1 pattern=$2
+  if grep -qE -- "$pattern" "$name/log.lammps" "$name/screen.txt" 2>/dev/null; then
+    echo "$name: stopped with /$pattern/"
+  else
+    echo "$name: no /$pattern/ in its log: $(grep -h ERROR "$name/log.lammps" "$name/screen.txt" 2>/dev/null | head -1)"
+    return 1
+  fi
+}
