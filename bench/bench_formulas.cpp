@@ -23,12 +23,13 @@ struct BondInputs {
 
 template <class T>
 void build_bond(benchmark::State& state) {
+  const bondlaw::ParticleParameters<T> particle;
   const bondlaw::BondMaterial<T> material;
   const bondlaw::FailureFit<T> fit;
   const BondInputs<T> in(1024);
   std::size_t i = 0;
   for (auto _ : state) {
-    auto b = bondlaw::make_bond_properties(T(1e-4), T(1e-4), in.Db[i], in.Hb[i], material, fit);
+    auto b = bondlaw::make_bond_constants<T>(T(1e-4), T(1e-4), in.Db[i], in.Hb[i], particle, material, fit);
     benchmark::DoNotOptimize(b);
     i = (i + 1) & 1023;
   }

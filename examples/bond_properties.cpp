@@ -4,6 +4,7 @@
 //
 // Usage: bond_properties [--radius R] [--beta-b B]   (--help: ranges and defaults)
 #include <bondlaw/bondlaw.hpp>
+#include <algorithm>
 #include <cstdio>
 
 #include "cli/options.hpp"
@@ -11,22 +12,35 @@
 
 namespace {
 
-void print_bond(const char* title, const bondlaw::BondProperties<double>& b, const bondlaw::FailureFit<double>& fit) {
-  const double Rnc = b.strength.Rnc, Rnt = b.strength.Rnt;
+// One bond of the basic set: Eqs. 3-10 for the bond alone, and the law's
+// constants (a serial bond's springs in series with Table 1, Fig. 3b).
+void print_bond(const char* title, double R, double Db, double Hb) {
+  const bondlaw::ContactLaw<double> law;  // Section 4.1 defaults
+  const auto& mat = law.material().values();
+  const auto& fit = law.fit();
+  const double Ds = bondlaw::bond_particle_diameter(R), m = bondlaw::slenderness_ratio(Hb, Db);
+  const double n = bondlaw::size_ratio(Ds, Db);
+  const double Kn = bondlaw::bond_normal_stiffness(mat.youngs_modulus, Db, std::max(m, mat.min_slenderness), n);
+  const double Kr = bondlaw::bond_rolling_stiffness(mat.youngs_modulus, Db, m, n);
+  const auto bond = law.make_bond(R, R, Db, Hb);
+  const double Rnc = bond.strength.Rnc, Rnt = bond.strength.Rnt;
   const double fn_peak = 0.5;
-  std::printf("\n%s: Db = %.4g m, Hb = %.4g m, m = %.4g, n = %.4g\n", title, b.Db, b.Hb, b.m, b.n);
-  std::printf("  Kn,b  = %.6g N/m      (Eq. 3)\n", b.Kn);
-  std::printf("  Ks,b  = %.6g N/m      (Eq. 4)\n", b.Ks);
-  std::printf("  Kr,b  = %.6g N m/rad  (Eq. 7)\n", b.Kr);
-  std::printf("  Kt,b  = %.6g N m/rad  (Eq. 8)\n", b.Kt);
+  std::printf("\n%s: Db = %.4g m, Hb = %.4g m, m = %.4g, n = %.4g\n", title, Db, Hb, m, n);
+  std::printf("  Kn,b  = %.6g N/m      (Eq. 3)\n", Kn);
+  std::printf("  Ks,b  = %.6g N/m      (Eq. 4)\n", bondlaw::bond_tangential_stiffness(Kn, mat.poisson_ratio));
+  std::printf("  Kr,b  = %.6g N m/rad  (Eq. 7)\n", Kr);
+  std::printf("  Kt,b  = %.6g N m/rad  (Eq. 8)\n", bondlaw::bond_twisting_stiffness(Kr, mat.poisson_ratio));
+  if (bond.kind == bondlaw::BondKind::serial)
+    std::printf("  in series with Table 1 (Fig. 3b): Kn = %.6g N/m, Ks = %.6g N/m, Kr = %.6g, Kt = %.6g N m/rad\n",
+                bond.normal_stiffness, bond.shear_stiffness, bond.rolling_stiffness, bond.twisting_stiffness);
   std::printf("  Rnc   = %.6g N        (Eq. 9a, chi_c = %.4g)\n", Rnc,
-              bondlaw::compression_geometry_factor(b.m, b.n, fit->C1, fit->C2, fit->C3));
+              bondlaw::compression_geometry_factor(m, std::max(n, 1.0), fit->C1, fit->C2, fit->C3));
   std::printf("  Rnt   = %.6g N        (Eq. 9b)\n", Rnt);
   std::printf("  at fn = %.2f: Rs = %.6g N, Rr = %.6g N m, Rt = %.6g N m  (Eqs. 11-12)\n", fn_peak,
               bondlaw::shear_bond_strength(fit->shear(fn_peak), Rnc, Rnt),
-              bondlaw::rolling_bond_strength(fit->rolling(fn_peak), Rnc, Rnt, b.Db),
-              bondlaw::twisting_bond_strength(fit->twisting(fn_peak), Rnc, Rnt, b.Db));
-  std::printf("  bond volume = %.6g m^3\n", bondlaw::bond_volume(b.Db, b.Hb, b.n * b.Db));
+              bondlaw::rolling_bond_strength(fit->rolling(fn_peak), Rnc, Rnt, Db),
+              bondlaw::twisting_bond_strength(fit->twisting(fn_peak), Rnc, Rnt, Db));
+  std::printf("  bond volume = %.6g m^3\n", bondlaw::bond_volume(Db, Hb, Ds));
 }
 
 int print_constants(double radius, double beta_b) {
@@ -51,8 +65,8 @@ int print_constants(double radius, double beta_b) {
               bondlaw::particle_rolling_stiffness(Kn_p, Rc), bondlaw::particle_twisting_stiffness(Ks_p, Rc));
 
   const double Db = bondlaw::bond_diameter(beta_b, bondlaw::bond_particle_diameter(R));
-  print_bond("parallel bond", bondlaw::make_bond_properties(radius, radius, Db, 0.0, material, fit), fit);
-  print_bond("serial bond", bondlaw::make_bond_properties(radius, radius, Db, 0.05 * Db, material, fit), fit);
+  print_bond("parallel bond", radius, Db, 0.0);
+  print_bond("serial bond", radius, Db, 0.05 * Db);
   return 0;
 }
 

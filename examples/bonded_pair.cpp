@@ -74,12 +74,12 @@ int drive(const Options& o) {
   // Hold the normal force: the overlap where the contact carries it.
   const double Kn_p = bondlaw::particle_normal_stiffness(particle->youngs_modulus, R);
   const double Kb = bond.normal_stiffness, F0 = o.normal_force;
-  const double overlap0 = bond.type == bondlaw::BondType::serial ? -Hb + F0 / Kb : (F0 >= 0 ? F0 / (Kn_p + Kb) : F0 / Kb);
+  const double overlap0 = bond.kind == bondlaw::BondKind::serial ? -Hb + F0 / Kb : (F0 >= 0 ? F0 / (Kn_p + Kb) : F0 / Kb);
 
   // Hand estimate of the breaking value (Eqs. 9-13), only to size the increment.
   const auto& fit = law.fit();
   const double Rnc = bond.strength.Rnc, Rnt = bond.strength.Rnt, range = Rnc + Rnt;
-  const double Fn_b = bond.type == bondlaw::BondType::serial ? F0 : Kb * overlap0;
+  const double Fn_b = bond.kind == bondlaw::BondKind::serial ? F0 : Kb * overlap0;
   const double fn = (Fn_b + Rnt) / range;
   if (!(fn > 0 && fn < 1))
     throw cli::UsageError("--normal-force " + cli::format_number(F0) + " N alone breaks the bond (its share " +

@@ -176,7 +176,7 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
   breakage.print("mode,type,fn,fs2,fr2,ft2,axial_strain\n");
   for (const auto& e : s.breakages)
     breakage.print("%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f\n", bondlaw::to_string(e.mode),
-                   e.type == bondlaw::BondType::serial ? "serial" : "parallel", e.fn, e.fs2, e.fr2, e.ft2,
+                   bondlaw::to_string(e.kind), e.fn, e.fs2, e.fr2, e.ft2,
                    e.axial_strain);
   breakage.close();
   const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;

@@ -52,12 +52,12 @@ void check(const Law& law, const Law::State& s, const Law::Bond* bond, const bon
     fail("finite state", s.shear_force.x, s.bond_shear_force.x);
   const double R = bondlaw::harmonic_mean_radius(k.radius1, k.radius2);
   const double Kn_p = bondlaw::particle_normal_stiffness(p.youngs_modulus, R);
-  const bool intact = s.bond != bondlaw::BondState::none;
+  const bool intact = s.bond != bondlaw::BondKind::none;
   const double un0 = intact ? 0.0 : s.reference_overlap;
   const double Fn_p = std::max(0.0, Kn_p * (k.overlap - un0));
   const double Rc = std::max(p.contact_size_factor * R, s.initial_contact_radius);
   const double slack = 1 + 1e-9, floor = 1e-300;
-  if (s.bond != bondlaw::BondState::serial) {
+  if (s.bond != bondlaw::BondKind::serial) {
     if (bondlaw::norm(s.shear_force) > p.friction * Fn_p * slack + floor) fail("slider", bondlaw::norm(s.shear_force), p.friction * Fn_p);
     if (bondlaw::norm(s.rolling_moment) > 0.25 * p.crushing_factor * Fn_p * Rc * slack + floor)
       fail("roller", bondlaw::norm(s.rolling_moment), 0.25 * p.crushing_factor * Fn_p * Rc);

@@ -2,7 +2,7 @@ add_library(bondlaw_test_main OBJECT main.cpp)
 target_link_libraries(bondlaw_test_main PUBLIC doctest::doctest bondlaw_project_flags)
 
 # One test program per header (tests mirror include/bondlaw/).
-set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters contact features timestep batch stability extremes)
+set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters bond contact features timestep batch stability extremes)
 foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest bondlaw_project_flags)
@@ -10,11 +10,23 @@ foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
 
+# The batched pass against the scalar step for every feature set the library
+# admits (52), in three programs; at the x86-64 baseline (no FMA to contract
+# into) both paths round alike: bit for bit.
+foreach(part IN ITEMS 0 1 2)
+  add_executable(test_batch_features_${part} test_batch_features_${part}.cpp)
+  target_link_libraries(test_batch_features_${part} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
+                        bondlaw_project_flags)
+  target_compile_options(test_batch_features_${part} PRIVATE -ffp-contract=off)
+  add_test(NAME batch_features_${part} COMMAND test_batch_features_${part})
+endforeach()
+
 # The batched pass again, compiled for this machine's vector units (the
 # benchmarks' setting: the AVX-512 or AVX2 code must agree with the scalar
-# step too). Without contraction both paths do the same operations (16 eps);
-# with it, as a host builds, each path contracts a * b + c into FMAs where it
-# likes and the histories drift apart by a few ulps a step (64 eps).
+# step too). Without contraction both paths do the same operations: bit for
+# bit; with it, as a host builds, each path contracts a * b + c into FMAs
+# where it likes and the histories drift apart by a few ulps a step (64 eps
+# of each value's scale after the 200 steps of the test).
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
 if(BONDLAW_HAVE_MARCH_NATIVE)

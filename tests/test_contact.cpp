@@ -10,7 +10,7 @@
 
 #include "test_support.hpp"
 
-using bondlaw::BondState;
+using bondlaw::BondKind;
 using bondlaw::FailureMode;
 using bondlaw::Features;
 using bondlaw::Vec3;
@@ -107,7 +107,7 @@ TEST_CASE_TEMPLATE("parallel bond: stiffness is the sum, bond carries tension", 
   Rig<T> rig;
   const T Db = T(0.29) * T(2) * R0<T>;
   rig.form(Db, T(0));
-  CHECK(rig.s.bond == BondState::parallel);
+  CHECK(rig.s.bond == BondKind::parallel);
   const T Kn_sum = rig.Kn_p() + rig.bond.normal_stiffness;
   auto r = rig.move(T(1e-8), {});
   CHECK(r.loads.normal_force == doctest::Approx(Kn_sum * 1e-8).epsilon(tol<T>()));
@@ -128,10 +128,12 @@ TEST_CASE_TEMPLATE("serial bond: series stiffness, locked against sliding, tensi
   Rig<T> rig;
   const T Db = T(0.29) * T(2) * R0<T>, Hb = T(0.05) * Db;
   rig.form(Db, Hb);
-  CHECK(rig.s.bond == BondState::serial);
-  const auto props = bondlaw::make_bond_properties(R0<T>, R0<T>, Db, Hb, rig.law.material(), rig.law.fit());
-  const T Kn = rig.Kn_p() * props.Kn / (rig.Kn_p() + props.Kn);
-  const T Ks = rig.Kn_p() / T(5) * props.Ks / (rig.Kn_p() / T(5) + props.Ks);
+  CHECK(rig.s.bond == BondKind::serial);
+  // The bond alone by Eqs. 3-4 (m = 0.05 is above the regularization's floor), then in series with Table 1.
+  const T Kn_b = bondlaw::bond_normal_stiffness(rig.law.material()->youngs_modulus, Db, T(0.05), T(2) * R0<T> / Db);
+  const T Ks_b = Kn_b / (T(2) * (T(1) + rig.law.material()->poisson_ratio));
+  const T Kn = rig.Kn_p() * Kn_b / (rig.Kn_p() + Kn_b);
+  const T Ks = rig.Kn_p() / T(5) * Ks_b / (rig.Kn_p() / T(5) + Ks_b);
   CHECK(rig.bond.normal_stiffness == doctest::Approx(Kn).epsilon(8 * test::eps<T>));
   CHECK(rig.bond.shear_stiffness == doctest::Approx(Ks).epsilon(8 * test::eps<T>));
   auto r = rig.move(T(-1e-8), {});  // pulled apart: tension through the bond
@@ -198,8 +200,8 @@ void check_breakage(PathCase c) {
     CHECK(at >= at_break * (T(1) - 64 * test::eps<T>));
     CHECK(at - step < at_break * (T(1) + 64 * test::eps<T>));
     CHECK(r.event.mode == mode);
-    CHECK(r.event.type == (c.serial ? bondlaw::BondType::serial : bondlaw::BondType::parallel));
-    CHECK(r.state.bond == BondState::none);
+    CHECK(r.event.kind == (c.serial ? bondlaw::BondKind::serial : bondlaw::BondKind::parallel));
+    CHECK(r.state.bond == BondKind::none);
     const auto& d = r.event.diagnostics;
     if (mode == FailureMode::coupled) {
       CHECK(r.event.fn == doctest::Approx(fn0).epsilon(tol<T>()));
@@ -235,7 +237,7 @@ TEST_CASE_TEMPLATE("an unbreakable bond holds any load", T, float, double) {
     const auto r = rig.move(T(-1e-8), {T(1e-8), 0, 0});
     CHECK(!r.event.occurred());
   }
-  CHECK(rig.s.bond == BondState::parallel);
+  CHECK(rig.s.bond == BondKind::parallel);
 }
 
 TEST_CASE_TEMPLATE("parallel breakage drops the bond loads at once; the contact goes on", T, float, double) {
@@ -595,7 +597,7 @@ TEST_CASE_TEMPLATE("step_bond: the bond's share of step, for hosts that supply t
       CHECK(bondlaw::norm(expected.moment - full.loads.moment) <=
             T(64) * test::eps<T> * (bondlaw::norm(full.loads.moment) + scale * Db));
       broke = full.event.occurred();
-      if (broke) CHECK(part.state.bond == BondState::none);
+      if (broke) CHECK(part.state.bond == BondKind::none);
       whole = full.state;
       share = part.state;
     }
@@ -621,7 +623,7 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
       int breakages = 0, steps_after = 0;
       for (int i = 0; i < 20000 && steps_after < 50; ++i) {
         const auto& k = path.next();
-        const bool bonded = pure.bond != BondState::none;
+        const bool bonded = pure.bond != BondKind::none;
         bondlaw::ContactLoads<T> loads{{T(1), T(2), T(3)}, {T(4), T(5), T(6)}, T(7)};  // overwritten
         typename Law::Result r;
         typename Law::Event e;
@@ -758,7 +760,7 @@ TEST_CASE_TEMPLATE("bond_failure: Eq. 13's terms of an intact bond by hand, cros
 TEST_CASE_TEMPLATE("bond_failure: no intact bond, empty terms", T, float, double) {
   Rig<T> rig;
   rig.form(T(0.29) * T(2) * R0<T>, T(0));
-  rig.s.bond = BondState::none;
+  rig.s.bond = BondKind::none;
   const auto f = rig.law.bond_failure(rig.s, rig.bond, rig.k.overlap);
   CHECK(f.mode == FailureMode::intact);
   CHECK(f.fn == T(0));

@@ -94,7 +94,7 @@ TEST_CASE_TEMPLATE("contact radius towards 0, Rb < beta_c R, and huge rotations 
         require_finite<T>(r);
         s = r.state;
       }
-      CHECK(s.bond == bondlaw::BondState::none);  // such motion breaks any bond
+      CHECK(s.bond == bondlaw::BondKind::none);  // such motion breaks any bond
       CHECK(std::isfinite(s.initial_contact_radius));
     }
   }

@@ -67,7 +67,7 @@ TEST_CASE_TEMPLATE("state, bond and kinematics are trivially copyable standard-l
   static_assert(std::is_trivially_copyable_v<bondlaw::StepResult<T>>);
   // Zero-initialised state is a fresh unbonded contact.
   const ContactState<T> s{};
-  CHECK(s.bond == bondlaw::BondState::none);
+  CHECK(s.bond == bondlaw::BondKind::none);
   CHECK(s.shear_force == bondlaw::Vec3<T>{});
 }
 

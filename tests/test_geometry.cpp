@@ -19,37 +19,6 @@ TEST_CASE_TEMPLATE("harmonic mean radius, Ds, m, n and Eq. 15 by hand", T, float
   CHECK(bondlaw::bond_thickness(T(1), T(0.1), T(2)) == doctest::Approx(2.1).epsilon(2 * test::eps<T>));
 }
 
-TEST_CASE_TEMPLATE("make_bond_properties evaluates Eqs. 3-10 with the regularization", T, float, double) {
-  const bondlaw::BondMaterial<T> mat;
-  const bondlaw::FailureFit<T> fit;
-  const T R = T(1e-4), Db = T(0.29) * T(2e-4);
-  const auto parallel = bondlaw::make_bond_properties(R, R, Db, T(0), mat, fit);
-  CHECK(parallel.type == bondlaw::BondType::parallel);
-  CHECK(parallel.m == T(0));
-  const T n = T(2e-4) / Db;
-  CHECK(parallel.n == doctest::Approx(static_cast<double>(n)).epsilon(2 * test::eps<T>));
-  const T Eb = mat->youngs_modulus;
-  CHECK(parallel.Kn == bondlaw::bond_normal_stiffness(Eb, Db, mat->min_slenderness, parallel.n));
-  CHECK(parallel.Kr == bondlaw::bond_rolling_stiffness(Eb, Db, T(0), parallel.n));  // finite, unregularized
-  CHECK(parallel.Ks == doctest::Approx(static_cast<double>(parallel.Kn / T(2.4))).epsilon(4 * test::eps<T>));
-  CHECK(parallel.Kt == doctest::Approx(static_cast<double>(parallel.Kr / T(1.2))).epsilon(4 * test::eps<T>));
-  CHECK(std::isfinite(parallel.Kn));
-  // Strength at the unregularized m = 0.
-  const T chi = T(1.444) * std::pow(parallel.n, T(0.168));
-  CHECK(parallel.strength.Rnc ==
-        doctest::Approx(static_cast<double>(chi * T(80e6) * std::numbers::pi_v<T> * Db * Db / T(4))).epsilon(16 * test::eps<T>));
-
-  const T Hb = T(0.05) * Db;
-  const auto serial = bondlaw::make_bond_properties(R, R, Db, Hb, mat, fit);
-  CHECK(serial.type == bondlaw::BondType::serial);
-  CHECK(serial.m == doctest::Approx(0.05).epsilon(4 * test::eps<T>));
-  CHECK(serial.Kn == bondlaw::bond_normal_stiffness(Eb, Db, serial.m, serial.n));
-  CHECK(serial.Kn < parallel.Kn);
-  // Above the floor the regularization changes nothing.
-  const auto thick = bondlaw::make_bond_properties(R, R, Db, T(0.5) * Db, mat, fit);
-  CHECK(thick.Kn == bondlaw::bond_normal_stiffness(Eb, Db, T(0.5) * Db / Db, thick.n));
-}
-
 TEST_CASE("Eq. 16: density of the truncated normal and the sampler") {
   const double b0 = 0.29, w = 0.2;
   CHECK(bondlaw::bond_size_density(b0, b0, w) == doctest::Approx(3 / (std::sqrt(2 * std::numbers::pi) * w)));

@@ -78,13 +78,13 @@ TEST_CASE_TEMPLATE("invalid bond geometry throws where the bond is built", T, fl
   const bondlaw::BondMaterial<T> mat;
   const bondlaw::FailureFit<T> fit;
   const T R = T(1e-4);
-  CHECK(mentions(message_of([&] { bondlaw::make_bond_properties(T(-R), R, T(5e-5), T(0), mat, fit); }), "R1",
+  CHECK(mentions(message_of([&] { bondlaw::make_bond_constants<T>(T(-R), R, T(5e-5), T(0), bondlaw::ParticleParameters<T>{}, mat, fit); }), "R1",
                  "(0, inf)"));
-  CHECK(mentions(message_of([&] { bondlaw::make_bond_properties(R, T(0), T(5e-5), T(0), mat, fit); }), "R2",
+  CHECK(mentions(message_of([&] { bondlaw::make_bond_constants<T>(R, T(0), T(5e-5), T(0), bondlaw::ParticleParameters<T>{}, mat, fit); }), "R2",
                  "(0, inf)"));
-  CHECK(mentions(message_of([&] { bondlaw::make_bond_properties(R, R, T(2.5e-4), T(0), mat, fit); }),
+  CHECK(mentions(message_of([&] { bondlaw::make_bond_constants<T>(R, R, T(2.5e-4), T(0), bondlaw::ParticleParameters<T>{}, mat, fit); }),
                  "Db (bond diameter)", "(0, Ds]"));
-  CHECK(mentions(message_of([&] { bondlaw::make_bond_properties(R, R, T(5e-5), T(-1e-6), mat, fit); }), "Hb",
+  CHECK(mentions(message_of([&] { bondlaw::make_bond_constants<T>(R, R, T(5e-5), T(-1e-6), bondlaw::ParticleParameters<T>{}, mat, fit); }), "Hb",
                  "[0, inf)"));
-  CHECK(message_of([&] { bondlaw::make_bond_properties(R, R, T(2e-4), T(0), mat, fit); }).empty());
+  CHECK(message_of([&] { bondlaw::make_bond_constants<T>(R, R, T(2e-4), T(0), bondlaw::ParticleParameters<T>{}, mat, fit); }).empty());
 }

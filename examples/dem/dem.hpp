@@ -39,7 +39,7 @@ struct Pair {
 struct BreakageRecord {
   double time = 0, axial_strain = 0;
   bondlaw::FailureMode mode{};
-  bondlaw::BondType type{};
+  bondlaw::BondKind kind{};
   double fn = 0, fs2 = 0, fr2 = 0, ft2 = 0;
 };
 
@@ -144,7 +144,7 @@ class Simulation {
 
   std::size_t intact_bonds() const {
     std::size_t n = 0;
-    for (const Pair& p : pairs) n += p.bond >= 0 && p.state.bond != bondlaw::BondState::none;
+    for (const Pair& p : pairs) n += p.bond >= 0 && p.state.bond != bondlaw::BondKind::none;
     return n;
   }
 
@@ -206,7 +206,7 @@ class Simulation {
           }
     }
     for (const auto& [pair_key, k] : old)  // an intact bond holds its pair in the list
-      if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondState::none) next.push_back(pairs[k]);
+      if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondKind::none) next.push_back(pairs[k]);
     std::sort(next.begin(), next.end(), [](const Pair& a, const Pair& b) { return key(a.i, a.j) < key(b.i, b.j); });
     pairs = std::move(next);
     reference_.resize(spheres.size());
@@ -232,7 +232,7 @@ class Simulation {
       if (r.event.occurred()) {
         events_[std::size_t(c)] = 1;
         const auto& d = r.event.diagnostics;
-        event_data_[std::size_t(c)] = {time, 0, r.event.mode, r.event.type, r.event.fn, d.fs2, d.fr2, d.ft2};
+        event_data_[std::size_t(c)] = {time, 0, r.event.mode, r.event.kind, r.event.fn, d.fs2, d.fr2, d.ft2};
       }
     }
     for (std::size_t c = 0; c < pairs.size(); ++c) {  // in contact order: independent of threads

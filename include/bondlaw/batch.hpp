@@ -1,11 +1,17 @@
 // The batched path: one call steps many contacts stored as structure of
 // arrays (SoA), so that the compiler vectorizes the common case across
-// contacts. Results equal those of ContactLaw::step to a few ulps (tested).
+// contacts. Results equal those of ContactLaw::step bit for bit (without FMA
+// contraction; tests/test_batch.cpp): both run the one contact-step of
+// step.hpp.
 //
-// Two passes. Pass 1, branch-free and vectorizable, advances every contact
-// whose bond (if any) the tabulated envelope bounds prove intact; it leaves
-// untouched, and flags, each bonded contact that might break. Pass 2 runs the
-// scalar step on the flagged contacts (exact failure check, breakage, events).
+// Two passes. Pass 1 runs the step branch-free over every contact; each
+// bonded contact that Eq. 13's fast bound cannot prove intact is left
+// untouched and flagged. Pass 2 runs the scalar step on the flagged contacts
+// (exact failure check, breakage, events).
+//
+// Every view and storage class here is derived from the field tables of the
+// state (state.hpp), the bond constants (bond.hpp), the kinematics and the
+// loads (kinematics.hpp): one column per scalar component, in table order.
 #pragma once
 
 #include <algorithm>
@@ -14,11 +20,190 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <type_traits>
 #include <vector>
 
 #include "contact.hpp"
 
 namespace bondlaw {
+
+namespace detail {
+
+// How a field of value type V is laid out as columns: its pointer(s) (P: T or
+// const T), how many scalar columns, whether they are bytes, and the gather
+// and scatter of one element.
+template <class V, class P>
+struct Columns;
+
+template <class P>
+struct Columns<std::remove_const_t<P>, P> {  // a scalar of the number type
+  using T = std::remove_const_t<P>;
+  using Pointer = P*;
+  static constexpr int count = 1;
+  static constexpr bool bytes = false;
+  BONDLAW_INLINE static T load(const Pointer& p, std::size_t i) noexcept { return p[i]; }
+  BONDLAW_INLINE static void store(const Pointer& p, std::size_t i, const T& v) noexcept { p[i] = v; }
+};
+
+template <class P>
+struct Columns<Vec3<std::remove_const_t<P>>, P> {
+  using T = std::remove_const_t<P>;
+  using Pointer = std::array<P*, 3>;
+  static constexpr int count = 3;
+  static constexpr bool bytes = false;
+  BONDLAW_INLINE static Vec3<T> load(const Pointer& p, std::size_t i) noexcept { return {p[0][i], p[1][i], p[2][i]}; }
+  BONDLAW_INLINE static void store(const Pointer& p, std::size_t i, const Vec3<T>& v) noexcept {
+    p[0][i] = v.x;
+    p[1][i] = v.y;
+    p[2][i] = v.z;
+  }
+};
+
+template <class P>
+struct Columns<BondStrength<std::remove_const_t<P>>, P> {  // Rnc, Rnt, 1/(Rnc + Rnt), 2/((Rnc + Rnt) Db)
+  using T = std::remove_const_t<P>;
+  using Pointer = std::array<P*, 4>;
+  static constexpr int count = 4;
+  static constexpr bool bytes = false;
+  BONDLAW_INLINE static BondStrength<T> load(const Pointer& p, std::size_t i) noexcept {
+    return {p[0][i], p[1][i], p[2][i], p[3][i]};
+  }
+  BONDLAW_INLINE static void store(const Pointer& p, std::size_t i, const BondStrength<T>& v) noexcept {
+    p[0][i] = v.Rnc;
+    p[1][i] = v.Rnt;
+    p[2][i] = v.inv_normal_range;
+    p[3][i] = v.inv_moment_range;
+  }
+};
+
+// Enumerations and flags: one byte each.
+template <class V, class P>
+  requires(std::is_enum_v<V> || std::is_same_v<V, bool>)
+struct Columns<V, P> {
+  using Pointer = std::conditional_t<std::is_const_v<P>, const std::uint8_t*, std::uint8_t*>;
+  static constexpr int count = 1;
+  static constexpr bool bytes = true;
+  BONDLAW_INLINE static V load(const Pointer& p, std::size_t i) noexcept { return static_cast<V>(p[i]); }
+  BONDLAW_INLINE static void store(const Pointer& p, std::size_t i, const V& v) noexcept {
+    p[i] = static_cast<std::uint8_t>(v);
+  }
+};
+
+template <class V, class P>
+using ColumnPointer = typename Columns<V, P>::Pointer;
+
+// Whether a step in `Mode` reads and advances the springs of `part`.
+template <StepMode Mode>
+constexpr bool steps(StatePart part) noexcept {
+  return Mode == StepMode::whole_contact || (Mode == StepMode::bond_only) == (part == StatePart::bond);
+}
+
+// A column pointer, or a field's set of them, moved along by `by` elements; null stays null.
+template <class Pointer>
+void shift_columns(Pointer& p, std::size_t by) noexcept {
+  if constexpr (requires { p.size(); }) {
+    for (auto& c : p)
+      if (c) c += by;
+  } else if (p) {
+    p += by;
+  }
+}
+
+}  // namespace detail
+
+// The columns of the contact states: one pointer per scalar component of each
+// field of BONDLAW_CONTACT_STATE_FIELDS; a field the features leave out has
+// null pointers. `get`/`set` gather and scatter one contact's state.
+template <class T, Features F = full_model>
+struct StateColumns {
+  using State = ContactState<T, F>;
+#define BONDLAW_COLUMN(name, type, enabled, part, change) detail::ColumnPointer<type, T> name{};
+  BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_COLUMN)
+#undef BONDLAW_COLUMN
+
+  BONDLAW_INLINE State get(std::size_t i) const noexcept {
+    State s;
+#define BONDLAW_GET(name, type, enabled, part, change) \
+  if constexpr (enabled) s.name = detail::Columns<type, T>::load(name, i);
+    BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+    return s;
+  }
+  BONDLAW_INLINE void set(std::size_t i, const State& s) const noexcept {
+#define BONDLAW_SET(name, type, enabled, part, change) \
+  if constexpr (enabled) detail::Columns<type, T>::store(name, i, s.name);
+    BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_SET)
+#undef BONDLAW_SET
+  }
+  // The batched pass's gather and scatter: the number-type fields of the
+  // springs `Mode` steps (the byte-wide ones go through lane-wide scratch,
+  // docs/performance.md); the scatter writes only what a step changes, and
+  // keeps the stored value where its springs' `keep` says (LaneKeeps).
+  template <StepMode Mode>
+  BONDLAW_INLINE void get_numbers(std::size_t i, State& s) const noexcept {
+#define BONDLAW_GET(name, type, enabled, part, change)                                                  \
+  if constexpr ((enabled) && !detail::Columns<type, T>::bytes && detail::steps<Mode>(StatePart::part)) \
+    s.name = detail::Columns<type, T>::load(name, i);
+    BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+  }
+  template <StepMode Mode>
+  BONDLAW_INLINE void set_numbers_unless(std::size_t i, const State& s, bool keep_unbonded,
+                                         bool keep_bond) const noexcept {
+#define BONDLAW_SET(name, type, enabled, part, change)                                                      \
+  if constexpr ((enabled) && !detail::Columns<type, T>::bytes && detail::steps<Mode>(StatePart::part) &&   \
+                StateChange::change == StateChange::each_step)                                              \
+    detail::Columns<type, T>::store(                                                                        \
+        name, i,                                                                                            \
+        detail::pick(StatePart::part == StatePart::unbonded ? keep_unbonded : keep_bond,                   \
+                     detail::Columns<type, T>::load(name, i), type(s.name)));
+    BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_SET)
+#undef BONDLAW_SET
+  }
+  // Calls f(pointer) for every column pointer, in table order (storage, slices).
+  template <class Each>
+  constexpr void for_each_column(Each&& f) {
+#define BONDLAW_EACH(name, type, enabled, part, change) f(name);
+    BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_EACH)
+#undef BONDLAW_EACH
+  }
+};
+
+// The columns of the bond constants (BONDLAW_BOND_CONSTANT_FIELDS), as StateColumns.
+template <class T, Features F = full_model>
+struct BondColumns {
+  using Bond = BondConstants<T, F>;
+#define BONDLAW_COLUMN(name, type, enabled, initial) detail::ColumnPointer<type, T> name{};
+  BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_COLUMN)
+#undef BONDLAW_COLUMN
+
+  BONDLAW_INLINE Bond get(std::size_t i) const noexcept {
+    Bond b;
+#define BONDLAW_GET(name, type, enabled, initial) \
+  if constexpr (enabled) b.name = detail::Columns<type, T>::load(name, i);
+    BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+    return b;
+  }
+  BONDLAW_INLINE void set(std::size_t i, const Bond& b) const noexcept {
+#define BONDLAW_SET(name, type, enabled, initial) \
+  if constexpr (enabled) detail::Columns<type, T>::store(name, i, b.name);
+    BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_SET)
+#undef BONDLAW_SET
+  }
+  BONDLAW_INLINE void get_numbers(std::size_t i, Bond& b) const noexcept {
+#define BONDLAW_GET(name, type, enabled, initial) \
+  if constexpr ((enabled) && !detail::Columns<type, T>::bytes) b.name = detail::Columns<type, T>::load(name, i);
+    BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+  }
+  template <class Each>
+  constexpr void for_each_column(Each&& f) {
+#define BONDLAW_EACH(name, type, enabled, initial) f(name);
+    BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_EACH)
+#undef BONDLAW_EACH
+  }
+};
 
 // Views over structure-of-arrays buffers the host owns: one pointer per
 // component, no copies. A disabled feature's pointers may be null. Unbonded
@@ -28,202 +213,116 @@ template <class T, Features F = full_model>
 struct ContactView {
   using State = ContactState<T, F>;
   using Bond = BondConstants<T, F>;
-  static constexpr std::uint8_t serial_flag = 1, breakable_flag = 2;
 
   std::size_t size = 0;
-  // State components.
-  T* shear_force[3]{};
-  T* rolling_moment[3]{};
-  T* twisting_moment{};
-  T* bond_shear_force[3]{};
-  T* bond_rolling_moment[3]{};
-  T* bond_twisting_moment{};
-  T* reference_overlap{};
-  T* slip{};
-  T* initial_contact_radius{};
-  std::uint8_t* bond_state{};
-  // Bond constants.
-  T* normal_stiffness{};
-  T* shear_stiffness{};
-  T* rolling_stiffness{};
-  T* twisting_stiffness{};
-  T* compressive_strength{};
-  T* tensile_strength{};
-  T* inv_normal_range{};
-  T* inv_moment_range{};
-  T* bond_radius{};
-  std::uint8_t* bond_flags{};  // serial_flag | breakable_flag
+  StateColumns<T, F> states;
+  BondColumns<T, F> bonds;
 
   // Contacts [begin, begin + count) of this view.
   ContactView slice(std::size_t begin, std::size_t count) const noexcept {
     ContactView v = *this;
     v.size = count;
-    const auto shift = [begin](auto*& ptr) {
-      if (ptr) ptr += begin;
-    };
-    for (int c = 0; c < 3; ++c) {
-      shift(v.shear_force[c]);
-      shift(v.rolling_moment[c]);
-      shift(v.bond_shear_force[c]);
-      shift(v.bond_rolling_moment[c]);
-    }
-    for (T** ptr : {&v.twisting_moment, &v.bond_twisting_moment, &v.reference_overlap, &v.slip,
-                    &v.initial_contact_radius, &v.normal_stiffness, &v.shear_stiffness, &v.rolling_stiffness,
-                    &v.twisting_stiffness, &v.compressive_strength, &v.tensile_strength, &v.inv_normal_range,
-                    &v.inv_moment_range, &v.bond_radius})
-      shift(*ptr);
-    shift(v.bond_state);
-    shift(v.bond_flags);
+    const auto shift = [begin](auto& pointer) { detail::shift_columns(pointer, begin); };
+    v.states.for_each_column(shift);
+    v.bonds.for_each_column(shift);
     return v;
   }
 
-  State state(std::size_t i) const noexcept {
-    State s;
-    s.shear_force = {shear_force[0][i], shear_force[1][i], shear_force[2][i]};
-    if constexpr (F.rolling) s.rolling_moment = {rolling_moment[0][i], rolling_moment[1][i], rolling_moment[2][i]};
-    if constexpr (F.twisting) s.twisting_moment = twisting_moment[i];
-    if constexpr (F.bonds) {
-      s.bond_shear_force = {bond_shear_force[0][i], bond_shear_force[1][i], bond_shear_force[2][i]};
-      if constexpr (F.rolling)
-        s.bond_rolling_moment = {bond_rolling_moment[0][i], bond_rolling_moment[1][i], bond_rolling_moment[2][i]};
-      if constexpr (F.twisting) s.bond_twisting_moment = bond_twisting_moment[i];
-      s.reference_overlap = reference_overlap[i];
-      s.bond = static_cast<BondState>(bond_state[i]);
-    }
-    if constexpr (F.modification2) {
-      s.slip = slip[i];
-      s.initial_contact_radius = initial_contact_radius[i];
-    }
-    return s;
-  }
-
-  void set_state(std::size_t i, const State& s) const noexcept {
-    store(shear_force, i, s.shear_force);
-    if constexpr (F.rolling) store(rolling_moment, i, s.rolling_moment);
-    if constexpr (F.twisting) twisting_moment[i] = s.twisting_moment;
-    if constexpr (F.bonds) {
-      store(bond_shear_force, i, s.bond_shear_force);
-      if constexpr (F.rolling) store(bond_rolling_moment, i, s.bond_rolling_moment);
-      if constexpr (F.twisting) bond_twisting_moment[i] = s.bond_twisting_moment;
-      reference_overlap[i] = s.reference_overlap;
-      bond_state[i] = static_cast<std::uint8_t>(s.bond);
-    }
-    if constexpr (F.modification2) {
-      slip[i] = s.slip;
-      initial_contact_radius[i] = s.initial_contact_radius;
-    }
-  }
-
+  State state(std::size_t i) const noexcept { return states.get(i); }
+  void set_state(std::size_t i, const State& s) const noexcept { states.set(i, s); }
   Bond bond(std::size_t i) const noexcept
     requires(F.bonds)
   {
-    Bond b;
-    b.normal_stiffness = normal_stiffness[i];
-    b.shear_stiffness = shear_stiffness[i];
-    if constexpr (F.rolling) b.rolling_stiffness = rolling_stiffness[i];
-    if constexpr (F.twisting) b.twisting_stiffness = twisting_stiffness[i];
-    b.strength = {compressive_strength[i], tensile_strength[i], inv_normal_range[i], inv_moment_range[i]};
-    if constexpr (F.modification2) b.radius = bond_radius[i];
-    b.type = (bond_flags[i] & serial_flag) ? BondType::serial : BondType::parallel;
-    b.breakable = (bond_flags[i] & breakable_flag) != 0;
-    return b;
+    return bonds.get(i);
   }
-
   void set_bond(std::size_t i, const Bond& b) const noexcept
     requires(F.bonds)
   {
-    normal_stiffness[i] = b.normal_stiffness;
-    shear_stiffness[i] = b.shear_stiffness;
-    if constexpr (F.rolling) rolling_stiffness[i] = b.rolling_stiffness;
-    if constexpr (F.twisting) twisting_stiffness[i] = b.twisting_stiffness;
-    compressive_strength[i] = b.strength.Rnc;
-    tensile_strength[i] = b.strength.Rnt;
-    inv_normal_range[i] = b.strength.inv_normal_range;
-    inv_moment_range[i] = b.strength.inv_moment_range;
-    if constexpr (F.modification2) bond_radius[i] = b.radius;
-    bond_flags[i] = static_cast<std::uint8_t>((b.type == BondType::serial ? serial_flag : 0) |
-                                              (b.breakable ? breakable_flag : 0));
-  }
-
-  static void store(T* const (&a)[3], std::size_t i, const Vec3<T>& v) noexcept {
-    a[0][i] = v.x;
-    a[1][i] = v.y;
-    a[2][i] = v.z;
+    bonds.set(i, b);
   }
 };
 
-// SoA kinematics (same meaning as ContactKinematics; one dt for the batch).
+// The columns of contact kinematics (BONDLAW_KINEMATICS_FIELDS), of T or const T.
+template <class P>
+struct KinematicsColumns {
+  using T = std::remove_const_t<P>;
+#define BONDLAW_COLUMN(name, type, kept) detail::ColumnPointer<type, P> name{};
+  BONDLAW_KINEMATICS_FIELDS(BONDLAW_COLUMN)
+#undef BONDLAW_COLUMN
+
+  // One contact's kinematics, dt set by the caller.
+  BONDLAW_INLINE ContactKinematics<T> get(std::size_t i) const noexcept {
+    ContactKinematics<T> k;
+#define BONDLAW_GET(name, type, kept) k.name = detail::Columns<type, P>::load(name, i);
+    BONDLAW_KINEMATICS_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+    return k;
+  }
+  BONDLAW_INLINE void set(std::size_t i, const ContactKinematics<T>& k) const noexcept
+    requires(!std::is_const_v<P>)
+  {
+#define BONDLAW_SET(name, type, kept) detail::Columns<type, P>::store(name, i, k.name);
+    BONDLAW_KINEMATICS_FIELDS(BONDLAW_SET)
+#undef BONDLAW_SET
+  }
+  template <class Each>
+  constexpr void for_each_column(Each&& f) {
+#define BONDLAW_EACH(name, type, kept) f(name);
+    BONDLAW_KINEMATICS_FIELDS(BONDLAW_EACH)
+#undef BONDLAW_EACH
+  }
+};
+
+// SoA kinematics: the columns and one dt for the batch.
 template <class T>
-struct KinematicsView {
+struct KinematicsView : KinematicsColumns<const T> {
   std::size_t size = 0;
-  const T* normal[3]{};
-  const T* overlap{};
-  const T* contact_velocity[3]{};
-  const T* relative_angular_velocity[3]{};
-  const T* frame_rotation[3]{};
-  const T* radius1{};
-  const T* radius2{};
   T dt{};
 
   KinematicsView slice(std::size_t begin, std::size_t count) const noexcept {
     KinematicsView v = *this;
     v.size = count;
-    for (int c = 0; c < 3; ++c) {
-      v.normal[c] += begin;
-      v.contact_velocity[c] += begin;
-      v.relative_angular_velocity[c] += begin;
-      v.frame_rotation[c] += begin;
-    }
-    v.overlap += begin;
-    v.radius1 += begin;
-    v.radius2 += begin;
+    v.for_each_column([begin](auto& pointer) { detail::shift_columns(pointer, begin); });
     return v;
   }
-
-  ContactKinematics<T> get(std::size_t i) const noexcept {
-    ContactKinematics<T> k;
-    k.normal = {normal[0][i], normal[1][i], normal[2][i]};
-    k.overlap = overlap[i];
-    k.contact_velocity = {contact_velocity[0][i], contact_velocity[1][i], contact_velocity[2][i]};
-    k.relative_angular_velocity = {relative_angular_velocity[0][i], relative_angular_velocity[1][i],
-                                   relative_angular_velocity[2][i]};
-    k.frame_rotation = {frame_rotation[0][i], frame_rotation[1][i], frame_rotation[2][i]};
-    k.radius1 = radius1[i];
-    k.radius2 = radius2[i];
+  BONDLAW_INLINE ContactKinematics<T> get(std::size_t i) const noexcept {
+    ContactKinematics<T> k = KinematicsColumns<const T>::get(i);
     k.dt = dt;
     return k;
   }
 };
 
-// SoA loads (same meaning as ContactLoads).
+// SoA loads (BONDLAW_LOADS_FIELDS).
 template <class T>
 struct LoadsView {
   std::size_t size = 0;
-  T* force[3]{};
-  T* moment[3]{};
-  T* normal_force{};
+#define BONDLAW_COLUMN(name, type, kept) detail::ColumnPointer<type, T> name{};
+  BONDLAW_LOADS_FIELDS(BONDLAW_COLUMN)
+#undef BONDLAW_COLUMN
 
   LoadsView slice(std::size_t begin, std::size_t count) const noexcept {
     LoadsView v = *this;
     v.size = count;
-    for (int c = 0; c < 3; ++c) {
-      v.force[c] += begin;
-      v.moment[c] += begin;
-    }
-    v.normal_force += begin;
+    v.for_each_column([begin](auto& pointer) { detail::shift_columns(pointer, begin); });
     return v;
   }
-  void set(std::size_t i, const ContactLoads<T>& l) const noexcept {
-    force[0][i] = l.force.x;
-    force[1][i] = l.force.y;
-    force[2][i] = l.force.z;
-    moment[0][i] = l.moment.x;
-    moment[1][i] = l.moment.y;
-    moment[2][i] = l.moment.z;
-    normal_force[i] = l.normal_force;
+  BONDLAW_INLINE void set(std::size_t i, const ContactLoads<T>& l) const noexcept {
+#define BONDLAW_SET(name, type, kept) detail::Columns<type, T>::store(name, i, l.name);
+    BONDLAW_LOADS_FIELDS(BONDLAW_SET)
+#undef BONDLAW_SET
   }
-  ContactLoads<T> get(std::size_t i) const noexcept {
-    return {{force[0][i], force[1][i], force[2][i]}, {moment[0][i], moment[1][i], moment[2][i]}, normal_force[i]};
+  BONDLAW_INLINE ContactLoads<T> get(std::size_t i) const noexcept {
+    ContactLoads<T> l;
+#define BONDLAW_GET(name, type, kept) l.name = detail::Columns<type, T>::load(name, i);
+    BONDLAW_LOADS_FIELDS(BONDLAW_GET)
+#undef BONDLAW_GET
+    return l;
+  }
+  template <class Each>
+  constexpr void for_each_column(Each&& f) {
+#define BONDLAW_EACH(name, type, kept) f(name);
+    BONDLAW_LOADS_FIELDS(BONDLAW_EACH)
+#undef BONDLAW_EACH
   }
 };
 
@@ -242,37 +341,33 @@ struct LineAllocator {
   friend bool operator==(const LineAllocator&, const LineAllocator&) noexcept { return true; }
 };
 
-// One allocation for all the components of a storage class. Large columns
+// One allocation for all the columns of a storage class. Large columns
 // start one 64-byte line further along the 4 KiB page than the one before
 // (each class from its own first line): separate large allocations all start
 // at the same page offset, so their streams would share L1 sets and alias
 // each other's loads and stores (docs/performance.md). Small columns follow
 // each other an odd number of lines apart: up to 64 of them, all of one size,
 // then start on 64 different lines of the page.
-template <class T, int Components>
+template <class T>
 class StaggeredColumns {
  public:
   StaggeredColumns() = default;
-  // sizes[c] elements for component c (0: not allocated, a null column).
-  StaggeredColumns(const std::size_t (&sizes)[Components], int first_line) { place(sizes, first_line); }
-  // Every component `count` elements.
-  StaggeredColumns(std::size_t count, int first_line) {
-    std::size_t sizes[Components];
-    std::fill(std::begin(sizes), std::end(sizes), count);
-    place(sizes, first_line);
-  }
-  T* column(int c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
-  const T* column(int c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  // sizes[c] elements for column c (0: not allocated, a null column).
+  StaggeredColumns(const std::vector<std::size_t>& sizes, int first_line) { place(sizes, first_line); }
+  T* column(std::size_t c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  const T* column(std::size_t c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
 
  private:
   static constexpr std::size_t none = ~std::size_t(0);
   std::vector<T, LineAllocator<T>> storage_;
-  std::array<std::size_t, Components> offset_ = make_none();
+  std::vector<std::size_t> offset_;
 
-  void place(const std::size_t* sizes, int first_line) {
-    constexpr std::size_t line = 64 / sizeof(T), page = 4096 / sizeof(T), small = 16 * page;
+  void place(const std::vector<std::size_t>& sizes, int first_line) {
+    constexpr std::size_t line = 64 / sizeof(T) > 0 ? 64 / sizeof(T) : 1, page = 4096 / sizeof(T),
+                          small = 16 * page;
+    offset_.assign(sizes.size(), none);
     std::size_t end = 0, slot = std::size_t(first_line);
-    for (int c = 0; c < Components; ++c) {
+    for (std::size_t c = 0; c < sizes.size(); ++c) {
       if (sizes[c] == 0) continue;
       const std::size_t lines = (sizes[c] + line - 1) / line;
       if (sizes[c] >= small) {
@@ -289,21 +384,130 @@ class StaggeredColumns {
     }
     storage_.assign(end, T(0));
   }
-  static constexpr std::array<std::size_t, Components> make_none() {
-    std::array<std::size_t, Components> a{};
-    a.fill(none);
-    return a;
-  }
 };
+
+// The columns of one table, placed: every number-type column in one
+// staggered buffer, the byte-wide ones in another.
+template <class T>
+struct PlacedColumns {
+  StaggeredColumns<T> numbers;
+  StaggeredColumns<std::uint8_t> bytes;
+};
+
+// Sizes every column of `columns` (a StateColumns, BondColumns, KinematicsView
+// or LoadsView): `count` elements where its field is kept, 0 where not.
+template <class T, class ColumnSet, class Kept>
+PlacedColumns<T> place_columns(ColumnSet& columns, std::size_t count, Kept&& kept, int first_line) {
+  std::vector<std::size_t> numbers, bytes;
+  int field = 0;
+  columns.for_each_column([&](auto& pointer) {
+    using Pointer = std::remove_reference_t<decltype(pointer)>;
+    const std::size_t size = kept(field++) ? count : 0;
+    constexpr bool is_bytes = std::is_same_v<Pointer, std::uint8_t*> || std::is_same_v<Pointer, const std::uint8_t*>;
+    std::size_t n = 1;
+    if constexpr (requires { pointer.size(); }) n = pointer.size();
+    for (std::size_t c = 0; c < n; ++c) (is_bytes ? bytes : numbers).push_back(size);
+  });
+  return {StaggeredColumns<T>(numbers, first_line), StaggeredColumns<std::uint8_t>(bytes, 0)};
+}
+
+// Points every column of `columns` into `placed`, in the order place_columns sized them.
+template <class T, class ColumnSet>
+void bind_columns(ColumnSet& columns, PlacedColumns<T>& placed) {
+  std::size_t number = 0, byte = 0;
+  columns.for_each_column([&](auto& pointer) {
+    const auto assign = [&](auto& c) {
+      using Column = std::remove_reference_t<decltype(c)>;
+      if constexpr (std::is_same_v<std::remove_const_t<std::remove_pointer_t<Column>>, std::uint8_t>)
+        c = placed.bytes.column(byte++);
+      else
+        c = placed.numbers.column(number++);
+    };
+    if constexpr (requires { pointer.size(); }) {
+      for (auto& c : pointer) assign(c);
+    } else {
+      assign(pointer);
+    }
+  });
+}
+
+// The features that keep field number `field` of each table.
+template <class T, Features F>
+constexpr bool state_field_kept(int field) noexcept {
+  int index = 0;
+  bool kept = false;
+#define BONDLAW_KEPT(name, type, enabled, part, change) \
+  if (index++ == field) kept = (enabled);
+  BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_KEPT)
+#undef BONDLAW_KEPT
+  return kept;
+}
+template <class T, Features F>
+constexpr bool bond_field_kept(int field) noexcept {
+  int index = 0;
+  bool kept = false;
+#define BONDLAW_KEPT(name, type, enabled, initial) \
+  if (index++ == field) kept = (enabled);
+  BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_KEPT)
+#undef BONDLAW_KEPT
+  return kept;
+}
 
 // The first 64-byte line along the page of each storage class's columns
 // (26 + 7 + 15 columns: each stream of a batch on a line of its own).
 inline constexpr int contact_first_line = 0, load_first_line = 26, kinematics_first_line = 33;
 
+// Two column sets as one (a contact's state and bond constants share one buffer).
+template <class A, class B>
+struct JoinedColumns {
+  A& first;
+  B& second;
+  template <class Each>
+  constexpr void for_each_column(Each&& f) {
+    first.for_each_column(f);
+    second.for_each_column(f);
+  }
+};
+template <class A, class B>
+JoinedColumns(A&, B&) -> JoinedColumns<A, B>;
+
+// How many fields a column set has.
+template <class ColumnSet>
+constexpr int field_count() {
+  ColumnSet columns{};
+  int n = 0;
+  columns.for_each_column([&](auto&) { ++n; });
+  return n;
+}
+
 }  // namespace detail
 
+// Points each scalar column of a kinematics or loads view (number columns
+// only) at next(), in table order: a host's own buffers (LAMMPS, say).
+// column_count<View>() of them: 15 for kinematics, 7 for loads.
+template <class ColumnSet, class Next>
+constexpr void assign_columns(ColumnSet& columns, Next&& next) {
+  columns.for_each_column([&](auto& pointer) {
+    if constexpr (requires { pointer.size(); }) {
+      for (auto& c : pointer) c = next();
+    } else {
+      pointer = next();
+    }
+  });
+}
+template <class ColumnSet>
+constexpr int column_count() {
+  ColumnSet columns{};
+  int n = 0;
+  assign_columns(columns, [&] {
+    ++n;
+    return nullptr;
+  });
+  return n;
+}
+
 // Owning SoA storage of states and bond constants (only enabled components
-// are allocated).
+// are allocated). resize() starts over: every column zero.
 template <class T, Features F = full_model>
 class ContactArrays {
  public:
@@ -312,44 +516,23 @@ class ContactArrays {
 
   void resize(std::size_t count) {
     size_ = count;
-    const auto on = [count](bool enabled) { return enabled ? count : std::size_t(0); };
-    const std::size_t b = on(F.bonds);
-    const std::size_t sizes[components] = {count, count, count, on(F.rolling), on(F.rolling), on(F.rolling),
-                                           on(F.twisting), b, b, b, on(F.bonds && F.rolling),
-                                           on(F.bonds && F.rolling), on(F.bonds && F.rolling),
-                                           on(F.bonds && F.twisting), b, on(F.modification2), on(F.modification2),
-                                           b, b, on(F.bonds && F.rolling), on(F.bonds && F.twisting), b, b, b, b,
-                                           on(F.modification2)};
-    data_ = detail::StaggeredColumns<T, components>(sizes, detail::contact_first_line);
-    bond_state_.assign(b, 0);
-    bond_flags_.assign(b, 0);
+    ContactView<T, F> v;
+    detail::JoinedColumns joined{v.states, v.bonds};
+    constexpr int state_fields = detail::field_count<StateColumns<T, F>>();
+    columns_ = detail::place_columns<T>(
+        joined, count,
+        [](int f) {
+          return f < state_fields ? detail::state_field_kept<T, F>(f)
+                                  : F.bonds && detail::bond_field_kept<T, F>(f - state_fields);
+        },
+        detail::contact_first_line);
   }
 
   ContactView<T, F> view() noexcept {
     ContactView<T, F> v;
     v.size = size_;
-    int c = 0;
-    const auto next = [&]() { return data_.column(c++); };
-    for (auto& ptr : v.shear_force) ptr = next();
-    for (auto& ptr : v.rolling_moment) ptr = next();
-    v.twisting_moment = next();
-    for (auto& ptr : v.bond_shear_force) ptr = next();
-    for (auto& ptr : v.bond_rolling_moment) ptr = next();
-    v.bond_twisting_moment = next();
-    v.reference_overlap = next();
-    v.slip = next();
-    v.initial_contact_radius = next();
-    v.normal_stiffness = next();
-    v.shear_stiffness = next();
-    v.rolling_stiffness = next();
-    v.twisting_stiffness = next();
-    v.compressive_strength = next();
-    v.tensile_strength = next();
-    v.inv_normal_range = next();
-    v.inv_moment_range = next();
-    v.bond_radius = next();
-    v.bond_state = bond_state_.empty() ? nullptr : bond_state_.data();
-    v.bond_flags = bond_flags_.empty() ? nullptr : bond_flags_.data();
+    detail::JoinedColumns joined{v.states, v.bonds};
+    detail::bind_columns(joined, columns_);
     return v;
   }
 
@@ -367,21 +550,20 @@ class ContactArrays {
   }
 
  private:
-  static constexpr int components = 26;
   std::size_t size_ = 0;
-  detail::StaggeredColumns<T, components> data_;
-  std::vector<std::uint8_t> bond_state_, bond_flags_;
+  detail::PlacedColumns<T> columns_;  // the states' columns, then the bonds', in one buffer
 };
 
 template <class T>
 class KinematicsArrays {
  public:
-  T dt{};
+  T dt{};  // one for the batch: set it once (set() leaves it alone)
 
   explicit KinematicsArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
     size_ = count;
-    data_ = detail::StaggeredColumns<T, components>(count, detail::kinematics_first_line);
+    KinematicsColumns<T> c;
+    data_ = detail::place_columns<T>(c, count, [](int) { return true; }, detail::kinematics_first_line);
   }
   std::size_t size() const noexcept { return size_; }
 
@@ -389,32 +571,20 @@ class KinematicsArrays {
     KinematicsView<T> v;
     v.size = size_;
     v.dt = dt;
-    int c = 0;
-    for (auto& ptr : v.normal) ptr = data_.column(c++);
-    v.overlap = data_.column(c++);
-    for (auto& ptr : v.contact_velocity) ptr = data_.column(c++);
-    for (auto& ptr : v.relative_angular_velocity) ptr = data_.column(c++);
-    for (auto& ptr : v.frame_rotation) ptr = data_.column(c++);
-    v.radius1 = data_.column(c++);
-    v.radius2 = data_.column(c++);
+    detail::bind_columns(v, data_);
     return v;
   }
 
   ContactKinematics<T> get(std::size_t i) const noexcept { return view().get(i); }
   void set(std::size_t i, const ContactKinematics<T>& k) noexcept {
-    const T values[components] = {k.normal.x, k.normal.y, k.normal.z, k.overlap,
-                                  k.contact_velocity.x, k.contact_velocity.y, k.contact_velocity.z,
-                                  k.relative_angular_velocity.x, k.relative_angular_velocity.y,
-                                  k.relative_angular_velocity.z, k.frame_rotation.x, k.frame_rotation.y,
-                                  k.frame_rotation.z, k.radius1, k.radius2};
-    for (int c = 0; c < components; ++c) data_.column(c)[i] = values[c];
-    dt = k.dt;
+    KinematicsColumns<T> c;
+    detail::bind_columns(c, data_);
+    c.set(i, k);
   }
 
  private:
-  static constexpr int components = 15;
   std::size_t size_ = 0;
-  detail::StaggeredColumns<T, components> data_;
+  mutable detail::PlacedColumns<T> data_;  // view() of a const storage still points into it
 };
 
 template <class T>
@@ -423,27 +593,23 @@ class LoadArrays {
   explicit LoadArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
     size_ = count;
-    data_ = detail::StaggeredColumns<T, components>(count, detail::load_first_line);
+    LoadsView<T> v;
+    data_ = detail::place_columns<T>(v, count, [](int) { return true; }, detail::load_first_line);
   }
   std::size_t size() const noexcept { return size_; }
 
   LoadsView<T> view() noexcept {
     LoadsView<T> v;
     v.size = size_;
-    for (int c = 0; c < 3; ++c) {
-      v.force[c] = data_.column(c);
-      v.moment[c] = data_.column(3 + c);
-    }
-    v.normal_force = data_.column(6);
+    detail::bind_columns(v, data_);
     return v;
   }
   ContactLoads<T> get(std::size_t i) noexcept { return view().get(i); }
   void set(std::size_t i, const ContactLoads<T>& l) noexcept { view().set(i, l); }
 
  private:
-  static constexpr int components = 7;
   std::size_t size_ = 0;
-  detail::StaggeredColumns<T, components> data_;
+  detail::PlacedColumns<T> data_;
 };
 
 struct NoBreakageHandler {

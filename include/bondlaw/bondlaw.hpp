@@ -3,20 +3,23 @@
 // Geotechnics 75 (2016) 192-209. Umbrella header.
 //
 // Where each part of the paper lives:
-//   Table 1 (unbonded contact)         unbonded.hpp
-//   Eqs. 1, 15, bond volume            geometry.hpp
-//   Eqs. 2-8 (bond stiffness)          stiffness.hpp
-//   Eqs. 9-12 (bond strength), fit     strength.hpp
-//   Eq. 13 (failure criterion)         failure.hpp
-//   Table 2 constants of one bond      bond.hpp
-//   Eq. 16 (bond distribution)         distribution.hpp
-//   Section 4.1 parameters             parameters.hpp
-//   Fig. 3, Tables 1-2 as a law         contact.hpp (state, step, feature switches in features.hpp)
-//   Section 2.5 post-failure rules      post_failure.hpp
-//   kinematics of one contact          kinematics.hpp
-//   critical time step                 timestep.hpp
-//   many contacts at once (SoA)        batch.hpp
-//   Eigen and raw-array adapters       eigen.hpp (not included here: include it where needed)
+//   Table 1 (unbonded contact, its response)  unbonded.hpp
+//   Eqs. 1, 15, bond volume                   geometry.hpp
+//   Eqs. 2-8 (bond stiffness)                 stiffness.hpp
+//   Eqs. 9-12 (bond strength), fit            strength.hpp
+//   Eq. 13 (failure criterion)                failure.hpp
+//   Table 2: one bond's constants, springs    bond.hpp
+//   Eq. 16 (bond distribution)                distribution.hpp
+//   Section 4.1 parameters                    parameters.hpp
+//   Section 2.5 post-failure rules            post_failure.hpp
+//   the contact state, events (one table)     state.hpp
+//   objectivity: the frame turn               frame_turn.hpp
+//   Fig. 3: one contact-step, written once    step.hpp
+//   the law a host calls                      contact.hpp (feature switches in features.hpp)
+//   kinematics of one contact                 kinematics.hpp
+//   critical time step                        timestep.hpp
+//   many contacts at once (SoA)               batch.hpp
+//   Eigen and raw-array adapters              eigen.hpp (not included here: include it where needed)
 // Units are SI; normal forces are positive in compression.
 #pragma once
 
@@ -27,10 +30,13 @@
 #include "distribution.hpp"
 #include "failure.hpp"
 #include "features.hpp"
+#include "frame_turn.hpp"
 #include "geometry.hpp"
 #include "kinematics.hpp"
 #include "parameters.hpp"
 #include "post_failure.hpp"
+#include "state.hpp"
+#include "step.hpp"
 #include "stiffness.hpp"
 #include "strength.hpp"
 #include "timestep.hpp"

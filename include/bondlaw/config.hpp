@@ -30,3 +30,12 @@
 #define BONDLAW_COLD
 #define BONDLAW_NOINLINE
 #endif
+
+// The same for a lambda, written after its parameter list: a helper lambda of
+// the step that GCC leaves out of line (it is called from two branches)
+// returns its vectors through memory and costs the scalar step 2-3x.
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__CUDACC__)
+#define BONDLAW_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define BONDLAW_LAMBDA_INLINE
+#endif

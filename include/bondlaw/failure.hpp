@@ -1,4 +1,5 @@
 // Bond failure, Eq. 13 with the basic compression and tension modes (Section 2.4).
+// The strengths it checks against are in strength.hpp (Eqs. 9-12).
 #pragma once
 
 #include <algorithm>
@@ -33,26 +34,6 @@ struct FailureDiagnostics {
 
   BONDLAW_HOST_DEVICE constexpr bool intact() const noexcept { return mode == FailureMode::intact; }
 };
-
-// Per-bond strength constants (Eqs. 9-11), with the reciprocals the check needs.
-template <class T>
-struct BondStrength {
-  T Rnc{};               // Eq. 9a [N]
-  T Rnt{};               // Eq. 9b [N]
-  T inv_normal_range{};  // 1 / (Rnc + Rnt)
-  T inv_moment_range{};  // 1 / ((Rnc + Rnt) Db/2)
-};
-
-// Eqs. 9-10 for a bond of diameter Db with ratios m, n.
-template <class T>
-BONDLAW_HOST_DEVICE inline BondStrength<T> bond_strength(T m, T n, T Db, T sigma_c, T sigma_t,
-                                                         const typename FailureFit<T>::Values& fit) noexcept {
-  const T chi_c = compression_geometry_factor(m, n, fit.C1, fit.C2, fit.C3);
-  const T Rnc = compressive_bond_strength(chi_c, sigma_c, Db);
-  const T Rnt = tensile_bond_strength(tension_geometry_factor<T>(), sigma_t, Db);
-  const T range = Rnc + Rnt;
-  return {Rnc, Rnt, T(1) / range, T(2) / (range * Db)};
-}
 
 namespace detail {
 // Each ratio is capped so that their sum stays finite when an envelope is ~0.
@@ -104,6 +85,43 @@ BONDLAW_HOST_DEVICE BONDLAW_COLD FailureDiagnostics<T> evaluate_failure(const Fa
   return out;
 }
 
+namespace detail {
+// FailureFit::bin_of as a function object (the scalar check's bin index).
+struct IntBin {
+  template <class T>
+  BONDLAW_HOST_DEVICE BONDLAW_INLINE int operator()(T fn) const noexcept {
+    return FailureFit<T>::bin_of(fn);
+  }
+};
+
+// Eq. 13's fast bound: the sum of the squared load ratios over the tabulated
+// lower bounds of Eq. 12 in fn's bin (below 1: the bond is intact). For fn
+// in [0, 1]; `bin_of` maps fn to its bin (an index type of the caller's choice).
+template <class T, class BinOf>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T envelope_upper_bound(const FailureFit<T>& fit, const BondStrength<T>& s, T fn,
+                                                         T Fs_squared, T Mr_squared, T Mt_squared,
+                                                         BinOf bin_of) noexcept {
+  const auto bin = bin_of(fn);
+  const T nr2 = s.inv_normal_range * s.inv_normal_range;
+  const T mr2 = s.inv_moment_range * s.inv_moment_range;
+  return envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared, fit.inverse_squared_lower_bounds(0)[bin],
+                        fit.inverse_squared_lower_bounds(1)[bin], fit.inverse_squared_lower_bounds(2)[bin]);
+}
+
+// The same decision branch-free (the batched pass): true where the bound
+// proves the bond intact; false for NaN (from 0 * inf or a NaN fn: the exact
+// check decides), which the clamp, in this order, sends to the last bin
+// rather than an undefined index.
+template <class T, class BinOf>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE bool bound_proves_intact(const FailureFit<T>& fit, const BondStrength<T>& s, T fn,
+                                                            T Fs_squared, T Mr_squared, T Mt_squared,
+                                                            BinOf bin_of) noexcept {
+  const T upper = envelope_upper_bound(fit, s, std::max(T(0), std::min(T(1), fn)), Fs_squared, Mr_squared,
+                                       Mt_squared, bin_of);
+  return (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
+}
+}  // namespace detail
+
 // Eq. 13, fast: the same decision, but a bond that the tabulated lower bounds
 // of Eq. 12 already prove intact returns without any transcendental call.
 // The result differs from evaluate_failure() only in fs2, fr2, ft2 of an
@@ -114,14 +132,8 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE FailureDiagnostics<T> check_failure(const Fai
                                                                T Mt_squared) noexcept {
   const T fn = (Fn_b + s.Rnt) * s.inv_normal_range;
   if (fn > T(0) && fn < T(1)) {
-    const int bin = FailureFit<T>::bin_of(fn);
-    const T nr2 = s.inv_normal_range * s.inv_normal_range;
-    const T mr2 = s.inv_moment_range * s.inv_moment_range;
-    const T upper = detail::envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared,
-                                           fit.inverse_squared_lower_bounds(0)[bin],
-                                           fit.inverse_squared_lower_bounds(1)[bin],
-                                           fit.inverse_squared_lower_bounds(2)[bin]);
-    if (upper < T(1)) {  // false for NaN from 0 * inf: falls through to the exact check
+    // false for NaN from 0 * inf: falls through to the exact check
+    if (detail::envelope_upper_bound(fit, s, fn, Fs_squared, Mr_squared, Mt_squared, detail::IntBin{}) < T(1)) {
       FailureDiagnostics<T> out;
       out.fn = fn;
       return out;

@@ -2,6 +2,9 @@
 // states as the 2015 unbonded model defines them (normal from sphere 1 to
 // sphere 2, rates from w1 - w2, lever arms R - un/2), and the helper that
 // turns a contact's loads into each sphere's force and torque.
+//
+// Both structs are described once by a field table (FIELD(name, value type,
+// kept)); their structure-of-arrays views (batch.hpp) derive from it.
 #pragma once
 
 #include <cmath>
@@ -11,16 +14,38 @@
 
 namespace bondlaw {
 
+// One step's kinematics of a contact (dt is one per step: a batch keeps it once).
+#define BONDLAW_KINEMATICS_FIELDS(FIELD)                                                                   \
+  FIELD(normal, Vec3<T>, true)                     /* unit normal, from sphere 1 to sphere 2 */            \
+  FIELD(overlap, T, true)                          /* un = R1 + R2 - distance [m]; > 0 in contact */       \
+  FIELD(contact_velocity, Vec3<T>, true)           /* of sphere 1's contact point relative to 2's [m/s] */ \
+  FIELD(relative_angular_velocity, Vec3<T>, true)  /* w1 - w2 [rad/s] */                                   \
+  FIELD(frame_rotation, Vec3<T>, true)             /* of the contact frame over this step [rad] */         \
+  FIELD(radius1, T, true)                          /* [m] */                                               \
+  FIELD(radius2, T, true)                          /* [m] */
+
+// The loads of a contact: what sphere 1 exerts on sphere 2. Sphere 1 gets the opposite.
+#define BONDLAW_LOADS_FIELDS(FIELD)                                         \
+  FIELD(force, Vec3<T>, true)      /* total force on sphere 2 [N] */        \
+  FIELD(moment, Vec3<T>, true)     /* rolling + twisting moment [N m] */    \
+  FIELD(normal_force, T, true)     /* compression positive [N] (unbonded + bond parts) */
+
+#define BONDLAW_PLAIN_MEMBER(name, type, kept) type name{};
+
 template <class T>
 struct ContactKinematics {
-  Vec3<T> normal{};                     // unit normal, from sphere 1 to sphere 2
-  T overlap{};                          // un = R1 + R2 - distance [m]; > 0 in contact, < 0 a gap
-  Vec3<T> contact_velocity{};           // velocity of sphere 1's contact point relative to sphere 2's [m/s]
-  Vec3<T> relative_angular_velocity{};  // w1 - w2 [rad/s]
-  Vec3<T> frame_rotation{};             // rotation of the contact frame over this step [rad]; zero: project only
-  T radius1{}, radius2{};               // [m]
-  T dt{};                               // [s]
+  using scalar_type = T;
+  BONDLAW_KINEMATICS_FIELDS(BONDLAW_PLAIN_MEMBER)
+  T dt{};  // [s]
 };
+
+template <class T>
+struct ContactLoads {
+  using scalar_type = T;
+  BONDLAW_LOADS_FIELDS(BONDLAW_PLAIN_MEMBER)
+};
+
+#undef BONDLAW_PLAIN_MEMBER
 
 // From the two spheres' positions x, velocities v, angular velocities w and
 // radii R. frame_rotation is the pair's rigid rotation over dt: the rate of
@@ -48,14 +73,6 @@ BONDLAW_HOST_DEVICE inline ContactKinematics<T> contact_kinematics(const Vec3<T>
   k.dt = dt;
   return k;
 }
-
-// The loads of a contact: what sphere 1 exerts on sphere 2. Sphere 1 gets the opposite.
-template <class T>
-struct ContactLoads {
-  Vec3<T> force{};    // total force on sphere 2 [N]: normal_force n + tangential
-  Vec3<T> moment{};   // rolling + twisting moment on sphere 2 [N m]
-  T normal_force{};   // compression positive [N] (unbonded + bond parts)
-};
 
 template <class T>
 struct SphereLoads {

@@ -166,4 +166,24 @@ class FailureFit {
   std::array<std::array<T, bins>, 3> inv_sq_lower_{};
 };
 
+// Per-bond strength constants (Eqs. 9-11), with the reciprocals the check needs.
+template <class T>
+struct BondStrength {
+  T Rnc{};               // Eq. 9a [N]
+  T Rnt{};               // Eq. 9b [N]
+  T inv_normal_range{};  // 1 / (Rnc + Rnt)
+  T inv_moment_range{};  // 1 / ((Rnc + Rnt) Db/2)
+};
+
+// Eqs. 9-10 for a bond of diameter Db with ratios m, n.
+template <class T>
+BONDLAW_HOST_DEVICE inline BondStrength<T> bond_strength(T m, T n, T Db, T sigma_c, T sigma_t,
+                                                         const typename FailureFit<T>::Values& fit) noexcept {
+  const T chi_c = compression_geometry_factor(m, n, fit.C1, fit.C2, fit.C3);
+  const T Rnc = compressive_bond_strength(chi_c, sigma_c, Db);
+  const T Rnt = tensile_bond_strength(tension_geometry_factor<T>(), sigma_t, Db);
+  const T range = Rnc + Rnt;
+  return {Rnc, Rnt, T(1) / range, T(2) / (range * Db)};
+}
+
 }  // namespace bondlaw

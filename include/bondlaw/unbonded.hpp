@@ -1,9 +1,17 @@
 // Table 1: stiffness and peak resistance of the unbonded (particle-particle)
-// contact. The incremental elastic-perfectly-plastic response itself is in
-// <bondlaw/contact.hpp>.
+// contact, and its incremental elastic-perfectly-plastic response: springs
+// advanced by this step's increments, then held to their peaks (slider,
+// roller, twister). The step (step.hpp) turns the stored vectors with the
+// contact frame first (frame_turn.hpp).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "config.hpp"
+#include "parameters.hpp"
+#include "vec3.hpp"
 
 namespace bondlaw {
 
@@ -42,5 +50,52 @@ BONDLAW_HOST_DEVICE constexpr T rolling_limit(T f_c, T Fn_p, T Rc) noexcept { re
 // Twister: |Mt,p| <= 0.65 mu Fn,p Rc.
 template <class T>
 BONDLAW_HOST_DEVICE constexpr T twisting_limit(T mu, T Fn_p, T Rc) noexcept { return T(0.65) * mu * Fn_p * Rc; }
+
+// Stiffness of a contact in each direction (Table 1, or with a bond: ContactLaw::stiffness).
+template <class T>
+struct ContactStiffness {
+  T normal{}, shear{}, rolling{}, twisting{};
+};
+
+// Table 1's stiffnesses at harmonic radius R and contact radius Rc.
+template <class T>
+BONDLAW_HOST_DEVICE inline ContactStiffness<T> particle_stiffness(const typename ParticleParameters<T>::Values& p, T R,
+                                                                  T Rc) noexcept {
+  const T Kn = particle_normal_stiffness(p.youngs_modulus, R);
+  const T Ks = particle_tangential_stiffness(Kn, p.stiffness_ratio);
+  return {Kn, Ks, particle_rolling_stiffness(Kn, Rc), particle_twisting_stiffness(Ks, Rc)};
+}
+
+// Fn,p = Kn,p (un - un0), compression only (un0: Eq. 14 after a serial bond
+// broke, else 0).
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T particle_normal_force(T Kn_p, T overlap, T un0) noexcept {
+  return std::max(T(0), Kn_p * (overlap - un0));
+}
+
+namespace detail {
+
+// The slider and the roller: v scaled back onto |v| <= limit (limit >= 0),
+// by limit/|v| where |v| > limit; an elastic v passes unchanged. Branching
+// and branch-free, the same arithmetic (the branch-free form divides
+// unconditionally: the vectorizer will not speculate a division).
+template <Evaluation E, class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE Vec3<T> limit_magnitude(Vec3<T> v, T limit) noexcept {
+  const T m2 = squared_norm(v);
+  if constexpr (E == Evaluation::branching) {
+    if (m2 > limit * limit) v *= limit / std::sqrt(std::max(m2, std::numeric_limits<T>::min()));
+    return v;
+  } else {
+    return pick(m2 > limit * limit, v * (limit / std::sqrt(std::max(m2, std::numeric_limits<T>::min()))), v);
+  }
+}
+
+// The twister: a moment along the normal held to [-limit, limit].
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T limit_value(T v, T limit) noexcept {
+  return std::min(std::max(v, -limit), limit);
+}
+
+}  // namespace detail
 
 }  // namespace bondlaw

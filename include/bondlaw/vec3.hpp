@@ -52,4 +52,25 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T squared_norm(const Vec3<T>& a) no
 template <class T>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE T norm(const Vec3<T>& a) noexcept { return std::sqrt(dot(a, a)); }
 
+namespace detail {
+
+// How one step of a contact is evaluated: with branches and early exits (the
+// scalar step), or branch-free (the batched pass: every path computed, the
+// lane's own picked by selects, so that a loop over contacts vectorizes).
+// Both do the same arithmetic: their results are equal bit for bit.
+enum class Evaluation { branching, branch_free };
+
+// c ? a : b by value (a conditional over references selects an address,
+// which Clang will not vectorize a loop through).
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T pick(bool c, T a, T b) noexcept {
+  return c ? a : b;
+}
+template <class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr Vec3<T> pick(bool c, const Vec3<T>& a, const Vec3<T>& b) noexcept {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
+
+}  // namespace detail
+
 }  // namespace bondlaw

@@ -693,7 +693,7 @@ double BondBondlaw::energy_of(int type, const Law::State &state, const Law::Bond
   const bondlaw::ContactEnergy<double> e =
       laws_[std::size_t(type)].elastic_energy(state, post_failure ? nullptr : &bond, k.overlap, k.radius1, k.radius2);
   // pair granular holds the unbonded springs beside a parallel bond; the rest is this style's.
-  return state.bond == bondlaw::BondState::parallel ? e.bond.total() : e.total();
+  return state.bond == bondlaw::BondKind::parallel ? e.bond.total() : e.total();
 }
 
 void BondBondlaw::tally(int a, int b, const V &force1, double energy_of_bond) {
@@ -715,7 +715,7 @@ void BondBondlaw::tally(int a, int b, const V &force1, double energy_of_bond) {
 void BondBondlaw::report_breakage(int n, const Law::Event &event, const Law::State &after) {
   // Serial bonds with Modification 1's offset go on as post-failure contacts
   // where a post_failure type exists; everything else is off.
-  const bool offset = event.type == bondlaw::BondType::serial && after.reference_overlap != 0.0;
+  const bool offset = event.kind == bondlaw::BondKind::serial && after.reference_overlap != 0.0;
   switch_type(n, offset ? post_failure_type_ : 0);
   // One report per bond: with newton_bond off both owners compute it; the owner of sphere 1 reports.
   const int i1 = neighbor->bondlist[n][0], i2 = neighbor->bondlist[n][1];
@@ -723,7 +723,7 @@ void BondBondlaw::report_breakage(int n, const Law::Event &event, const Law::Sta
   if (force->newton_bond || i2 < atom->nlocal || a == i1) {
     const auto &d = event.diagnostics;
     pending_.push_back({double(update->ntimestep), double(atom->tag[a]), double(atom->tag[b]), double(event.mode),
-                        double(event.type), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
+                        double(event.kind), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
   }
 }
 
@@ -795,7 +795,20 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   int types[block];
   const int *sphere1 = &sphere1_[std::size_t(start)], *sphere2 = &sphere2_[std::size_t(start)];
   for (int j = 0; j < count; ++j) types[j] = bondlist[start + j][2];  // before breakage switches it
-  double(*k_column)[column_stride] = batch_ + torque_columns;
+  // The batch's columns, in the library's table order: kinematics after the
+  // torques, then the loads.
+  int row = torque_columns;
+  const auto next_row = [&] { return batch_[row++]; };
+  bondlaw::KinematicsColumns<double> kinematics_out;
+  bondlaw::assign_columns(kinematics_out, next_row);
+  bondlaw::LoadsView<double> loads;
+  bondlaw::assign_columns(loads, next_row);
+  loads.size = std::size_t(count);
+  bondlaw::KinematicsView<double> kinematics;
+  row = torque_columns;
+  bondlaw::assign_columns(kinematics, next_row);
+  kinematics.size = std::size_t(count);
+  kinematics.dt = dt;
   // Gathers and kinematics in one vectorized loop (AVX-512 and AVX2 gather the atoms' rows).
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
@@ -805,34 +818,9 @@ void BondBondlaw::step_block(int start, int count, double dt) {
         V{}, V{v[3 * a], v[3 * a + 1], v[3 * a + 2]}, V{omega[3 * a], omega[3 * a + 1], omega[3 * a + 2]}, radius[a],
         V{x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]},
         V{v[3 * b], v[3 * b + 1], v[3 * b + 2]}, V{omega[3 * b], omega[3 * b + 1], omega[3 * b + 2]}, radius[b], dt);
-    const double values[15] = {k.normal.x, k.normal.y, k.normal.z, k.overlap,
-                               k.contact_velocity.x, k.contact_velocity.y, k.contact_velocity.z,
-                               k.relative_angular_velocity.x, k.relative_angular_velocity.y,
-                               k.relative_angular_velocity.z, k.frame_rotation.x, k.frame_rotation.y,
-                               k.frame_rotation.z, k.radius1, k.radius2};
-    for (int c = 0; c < 15; ++c) k_column[c][j] = values[c];
+    kinematics_out.set(std::size_t(j), k);
   }
   const bondlaw::ContactView<double> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
-  bondlaw::KinematicsView<double> kinematics;
-  kinematics.size = std::size_t(count);
-  kinematics.dt = dt;
-  for (int c = 0; c < 3; ++c) {
-    kinematics.normal[c] = k_column[c];
-    kinematics.contact_velocity[c] = k_column[4 + c];
-    kinematics.relative_angular_velocity[c] = k_column[7 + c];
-    kinematics.frame_rotation[c] = k_column[10 + c];
-  }
-  kinematics.overlap = k_column[3];
-  kinematics.radius1 = k_column[13];
-  kinematics.radius2 = k_column[14];
-  double(*l_column)[column_stride] = batch_ + torque_columns + kinematics_columns;
-  bondlaw::LoadsView<double> loads;
-  loads.size = std::size_t(count);
-  for (int c = 0; c < 3; ++c) {
-    loads.force[c] = l_column[c];
-    loads.moment[c] = l_column[3 + c];
-  }
-  loads.normal_force = l_column[6];
   // Broken and switched-off bonds carry no bond loads here and are never flagged.
   bondlaw::step_batch_bonds(step_law_, contacts, kinematics, loads, batch_flags_,
                             [&](std::size_t j, const Law::Event &event) {
@@ -857,17 +845,12 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   double(*torque1)[column_stride] = batch_, (*torque2)[column_stride] = batch_ + 3;
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
-    Kinematics k;
-    k.normal = {k_column[0][j], k_column[1][j], k_column[2][j]};
-    k.overlap = k_column[3][j];
-    k.radius1 = k_column[13][j];
-    k.radius2 = k_column[14][j];
-    const Loads l{{l_column[0][j], l_column[1][j], l_column[2][j]}, {l_column[3][j], l_column[4][j], l_column[5][j]},
-                  0.0};
-    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(l, k);
     const auto e = std::size_t(j);
-    bondlaw::detail::store3(torque1[0], torque1[1], torque1[2], e, sphere.torque1);
-    bondlaw::detail::store3(torque2[0], torque2[1], torque2[2], e, sphere.torque2);
+    const bondlaw::SphereLoads<double> sphere = bondlaw::sphere_loads(loads.get(e), kinematics.get(e));
+    for (int c = 0; c < 3; ++c) {
+      torque1[c][j] = c == 0 ? sphere.torque1.x : c == 1 ? sphere.torque1.y : sphere.torque1.z;
+      torque2[c][j] = c == 0 ? sphere.torque2.x : c == 1 ? sphere.torque2.y : sphere.torque2.z;
+    }
   }
   double *f = atom->f[0], *torque = atom->torque[0];
   const int nlocal = atom->nlocal;
@@ -893,12 +876,12 @@ void BondBondlaw::step_block(int start, int count, double dt) {
       for (int c = 0; c < 3; ++c) run_force[c] = run_torque[c] = 0.0;
     }
     for (int c = 0; c < 3; ++c) {
-      run_force[c] -= l_column[c][j];
+      run_force[c] -= loads.force[std::size_t(c)][j];
       run_torque[c] += torque1[c][j];
     }
     if (newton_bond || b < nlocal)
       for (int c = 0; c < 3; ++c) {
-        f[3 * b + c] += l_column[c][j];
+        f[3 * b + c] += loads.force[std::size_t(c)][j];
         torque[3 * b + c] += torque2[c][j];
       }
   }
@@ -907,12 +890,8 @@ void BondBondlaw::step_block(int start, int count, double dt) {
     for (int j = 0; j < count; ++j) {
       if (types[j] <= 0) continue;
       const auto e = std::size_t(j);
-      Kinematics k;
-      k.overlap = k_column[3][j];
-      k.radius1 = k_column[13][j];
-      k.radius2 = k_column[14][j];
-      tally(sphere1[j], sphere2[j], -V{l_column[0][j], l_column[1][j], l_column[2][j]},
-            eflag_global ? energy_of(types[j], contacts.state(e), contacts.bond(e), k) : 0.0);
+      tally(sphere1[j], sphere2[j], -loads.get(e).force,
+            eflag_global ? energy_of(types[j], contacts.state(e), contacts.bond(e), kinematics.get(e)) : 0.0);
     }
 }
 
@@ -971,7 +950,7 @@ void BondBondlaw::write_events(const std::vector<Event> &events) {
   for (const Event &e : events)
     ok = ok && std::fprintf(events_, "%.0f %.0f %.0f %s %s %.17g %.17g %.17g %.17g %.17g\n", e.step, e.tag1, e.tag2,
                             bondlaw::to_string(bondlaw::FailureMode(int(e.mode))),
-                            e.type == double(bondlaw::BondType::serial) ? "serial" : "parallel", e.fn, e.fs2, e.fr2,
+                            bondlaw::to_string(bondlaw::BondKind(int(e.kind))), e.fn, e.fs2, e.fr2,
                             e.ft2, e.normal_force) > 0;
   ok = ok && std::fflush(events_) == 0 && !std::ferror(events_);
   if (!ok)
@@ -1081,7 +1060,7 @@ BondBondlaw::BondReport BondBondlaw::report(int atom_index, int slot) {
   if (type <= 0 || coefficients_[std::size_t(type)].post_failure || partner < 0) return out;
   Record r;
   std::memcpy(static_cast<void *>(&r), record_of(atom_index, slot), sizeof r);
-  if (r.formed == 0.0 || r.state.bond == bondlaw::BondState::none) return out;
+  if (r.formed == 0.0 || r.state.bond == bondlaw::BondKind::none) return out;
   const auto [a, b] = ordered(atom_index, partner);
   const Kinematics k = kinematics_of(a, b, 0.0);
   out.atom1 = atom->tag[a];

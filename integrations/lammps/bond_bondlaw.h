@@ -81,7 +81,7 @@ class BondBondlaw : public Bond {
   // What compute bondlaw/local reports of the bond in slot `slot` of local atom `atom`.
   struct BondReport {
     tagint atom1 = 0, atom2 = 0;  // atom1 < atom2
-    bondlaw::BondState kind = bondlaw::BondState::none;
+    bondlaw::BondKind kind = bondlaw::BondKind::none;
     bondlaw::FailureDiagnostics<double> failure;
     double energy = 0;
     bool intact = false;  // false: not an intact bond (switched off, post-failure, or not yet formed)
@@ -102,7 +102,7 @@ class BondBondlaw : public Bond {
     }
   };
   struct Event {
-    double step, tag1, tag2, mode, type, fn, fs2, fr2, ft2, normal_force;
+    double step, tag1, tag2, mode, kind, fn, fs2, fr2, ft2, normal_force;
   };
   static constexpr int event_doubles = int(sizeof(Event) / sizeof(double));
 
@@ -182,11 +182,13 @@ class BondBondlaw : public Bond {
   std::vector<double> gap_;         // Hb
   bool records_behind_ = false;     // steps taken since the records were last written
   Law step_law_;                    // steps every intact bond (the materials enter make_bond only)
-  // One batch: the torques on spheres 1 and 2, the kinematics
-  // (KinematicsView's components), the loads (LoadsView's). Fixed columns: one
+  // One batch: the torques on spheres 1 and 2, the kinematics and the loads
+  // (the library's column tables, bondlaw::assign_columns). Fixed columns: one
   // base address for all; an odd number of cache lines apart, so that the
   // streams do not alias in L1.
-  static constexpr int torque_columns = 6, kinematics_columns = 15, load_columns = 7;
+  static constexpr int torque_columns = 6;
+  static constexpr int kinematics_columns = bondlaw::column_count<bondlaw::KinematicsColumns<double>>();
+  static constexpr int load_columns = bondlaw::column_count<bondlaw::LoadsView<double>>();
   static constexpr int column_stride = block + 8;
   alignas(64) double batch_[torque_columns + kinematics_columns + load_columns][column_stride] = {};
   std::uint8_t batch_flags_[block] = {};

@@ -4,9 +4,8 @@
 #include <cstdio>
 
 int main() {
-  const bondlaw::BondMaterial<double> material;
-  const bondlaw::FailureFit<double> fit;
-  const auto bond = bondlaw::make_bond_properties(1e-4, 1e-4, 5.8e-5, 0.0, material, fit);
-  std::printf("Kn,b = %.6g N/m\n", bond.Kn);
-  return std::isfinite(bond.Kn) && bond.Kn > 0 ? 0 : 1;
+  const bondlaw::ContactLaw<double> law;
+  const auto bond = law.make_bond(1e-4, 1e-4, 5.8e-5, 0.0);
+  std::printf("Kn,b = %.6g N/m\n", bond.normal_stiffness);
+  return std::isfinite(bond.normal_stiffness) && bond.normal_stiffness > 0 ? 0 : 1;
 }
