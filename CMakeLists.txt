@@ -21,15 +21,26 @@ option(BONDLAW_BUILD_FUZZERS "Build the libFuzzer target fuzz_step (clang)" OFF)
 option(BONDLAW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(BONDLAW_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-
+# The core headers need nothing but C++20; only the host adapters of
+# <bondlaw/eigen.hpp> need Eigen: target bondlaw::eigen, made when Eigen is found.
 add_library(bondlaw INTERFACE)
 add_library(bondlaw::bondlaw ALIAS bondlaw)
 target_compile_features(bondlaw INTERFACE cxx_std_20)
 target_include_directories(bondlaw INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(bondlaw INTERFACE Eigen3::Eigen)
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+set(bondlaw_exported_targets bondlaw)
+if(Eigen3_FOUND)
+  add_library(bondlaw_eigen INTERFACE)
+  add_library(bondlaw::eigen ALIAS bondlaw_eigen)
+  set_target_properties(bondlaw_eigen PROPERTIES EXPORT_NAME eigen)
+  target_link_libraries(bondlaw_eigen INTERFACE bondlaw Eigen3::Eigen)
+  list(APPEND bondlaw_exported_targets bondlaw_eigen)
+else()
+  message(STATUS "bondlaw: Eigen3 not found (Debian: libeigen3-dev): no bondlaw::eigen adapter target")
+endif()
 
 # Flags for the project's own programs (never exported to consumers).
 add_library(bondlaw_project_flags INTERFACE)
@@ -42,7 +53,7 @@ if(BONDLAW_SANITIZE)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS bondlaw EXPORT bondlawTargets)
+install(TARGETS ${bondlaw_exported_targets} EXPORT bondlawTargets)
 install(EXPORT bondlawTargets NAMESPACE bondlaw:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
 configure_package_config_file(cmake/bondlawConfig.cmake.in ${PROJECT_BINARY_DIR}/bondlawConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)

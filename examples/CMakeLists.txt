@@ -4,8 +4,11 @@ bondlaw_output_test(example_bond_properties bond_properties "Kn,b  = [0-9]")
 bondlaw_program(host_loop host_loop.cpp)
 bondlaw_output_test(example_host_loop host_loop "bond broke \\(tension\\)")
 
-bondlaw_program(raw_arrays raw_arrays.cpp)
-bondlaw_output_test(example_raw_arrays raw_arrays "contact 1 \\(spheres 1-2\\) broke by tension")
+if(TARGET bondlaw::eigen)  # a host with raw arrays, through <bondlaw/eigen.hpp>
+  bondlaw_program(raw_arrays raw_arrays.cpp)
+  target_link_libraries(raw_arrays PRIVATE bondlaw::eigen)
+  bondlaw_output_test(example_raw_arrays raw_arrays "contact 1 \\(spheres 1-2\\) broke by tension")
+endif()
 
 bondlaw_program(bonded_pair bonded_pair.cpp)
 bondlaw_program_test(bonded_pair test_bonded_pair.cpp bonded_pair BONDED_PAIR_EXE)

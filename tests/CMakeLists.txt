@@ -1,14 +1,31 @@
 add_library(bondlaw_test_main OBJECT main.cpp)
 target_link_libraries(bondlaw_test_main PUBLIC doctest::doctest bondlaw_project_flags)
 
-# One test program per header (tests mirror include/bondlaw/).
-set(BONDLAW_UNIT_TESTS reference geometry stiffness strength failure parameters bond contact features timestep batch stability extremes)
+# One test program per header (tests mirror include/bondlaw/): a header
+# without its test_<header>.cpp stops the configuration. The rest test across
+# headers: the quadrature reference, stability and extremes.
+file(GLOB bondlaw_headers RELATIVE ${PROJECT_SOURCE_DIR}/include/bondlaw ${PROJECT_SOURCE_DIR}/include/bondlaw/*.hpp)
+set(BONDLAW_UNIT_TESTS reference stability extremes)
+foreach(header IN LISTS bondlaw_headers)
+  string(REGEX REPLACE "\\.hpp$" "" name ${header})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
+    message(FATAL_ERROR "include/bondlaw/${header} has no test: write tests/test_${name}.cpp")
+  endif()
+  if(name STREQUAL "eigen" AND NOT TARGET bondlaw::eigen)
+    continue()
+  endif()
+  list(APPEND BONDLAW_UNIT_TESTS ${name})
+endforeach()
 foreach(name IN LISTS BONDLAW_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest bondlaw_project_flags)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   add_test(NAME ${name} COMMAND test_${name})
 endforeach()
+if(TARGET test_eigen)
+  target_link_libraries(test_eigen PRIVATE bondlaw::eigen)
+endif()
+target_compile_definitions(test_config PRIVATE BONDLAW_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # The batched pass against the scalar step for every feature set the library
 # admits (52), in three programs; at the x86-64 baseline (no FMA to contract

@@ -8,6 +8,7 @@
 #include <random>
 #include <type_traits>
 
+#include "contact_rig.hpp"
 #include "test_support.hpp"
 
 using bondlaw::BondKind;
@@ -15,93 +16,9 @@ using bondlaw::FailureMode;
 using bondlaw::Features;
 using bondlaw::Vec3;
 
-namespace {
-
-template <class T>
-constexpr T R0 = T(1e-4);  // sphere radius of the tests [m]
-
-// Imposes relative motion on one contact with a fixed normal (+z) and steps the law.
-template <class T, Features F = bondlaw::full_model>
-struct Rig {
-  using Law = bondlaw::ContactLaw<T, F>;
-  Law law;
-  typename Law::State s{};
-  typename Law::Bond bond{};
-  bool bonded = false;
-  bondlaw::ContactKinematics<T> k{};
-
-  explicit Rig(Law l = Law{}) : law(l) {
-    k.normal = {0, 0, 1};
-    k.radius1 = k.radius2 = R0<T>;
-    k.dt = T(1e-7);
-  }
-
-  void form(T Db, T Hb, bool breakable = true) {
-    bond = law.make_bond(R0<T>, R0<T>, Db, Hb, breakable);
-    k.overlap = -Hb;
-    s = law.form_bond(s, bond, k.overlap);
-    bonded = true;
-  }
-
-  // Overlap change, relative shear displacement of the contact points, relative rotation (w1 - w2) dt.
-  typename Law::Result move(T d_overlap, Vec3<T> d_shear, Vec3<T> d_rotation = {}) {
-    k.overlap += d_overlap;
-    k.contact_velocity = d_shear * (T(1) / k.dt) + Vec3<T>{0, 0, d_overlap / k.dt};
-    k.relative_angular_velocity = d_rotation * (T(1) / k.dt);
-    auto r = bonded ? law.step(s, bond, k) : law.step(s, k);
-    s = r.state;
-    return r;
-  }
-
-  T Kn_p() const { return T(2) * law.particle()->youngs_modulus * R0<T>; }
-  T Rc() const { return law.particle()->contact_size_factor * R0<T>; }
-};
-
-template <class T>
-T tol() {
-  return sizeof(T) == 4 ? T(2e-5) : T(1e-12);
-}
-
-}  // namespace
-
-TEST_CASE_TEMPLATE("unbonded normal: Fn = Kn,p un, no tension", T, float, double) {
-  Rig<T> rig;
-  auto r = rig.move(T(1e-7), {});
-  CHECK(r.loads.normal_force == doctest::Approx(rig.Kn_p() * 1e-7).epsilon(tol<T>()));
-  CHECK(r.loads.force.z == doctest::Approx(rig.Kn_p() * 1e-7).epsilon(tol<T>()));
-  r = rig.move(T(-2e-7), {});
-  CHECK(r.loads.normal_force == T(0));
-  CHECK(r.loads.force == Vec3<T>{});
-}
-
-TEST_CASE_TEMPLATE("unbonded tangential, rolling and twisting: Table 1 slopes, then the peak holds", T, float,
-                   double) {
-  Rig<T> rig;
-  const T un = T(1e-7);
-  rig.move(un, {});
-  const T Fn = rig.Kn_p() * un, Ks = rig.Kn_p() / T(5), Rc = rig.Rc();
-  const T Kr = T(0.25) * rig.Kn_p() * Rc * Rc, Kt = T(0.5) * Ks * Rc * Rc;
-  const T Fs_peak = T(0.5) * Fn, Mr_peak = T(0.25) * T(4) * Fn * Rc, Mt_peak = T(0.65) * T(0.5) * Fn * Rc;
-  // Shear along x, rolling about y, twisting about z, all at once: each direction is independent.
-  const T du = Fs_peak / Ks / T(100), dthr = Mr_peak / Kr / T(80), dtht = Mt_peak / Kt / T(60);
-  for (int i = 1; i <= 200; ++i) {
-    const auto r = rig.move(T(0), {du, 0, 0}, {0, dthr, dtht});
-    INFO("step ", i);
-    const T fs = r.state.shear_force.x, mr = r.state.rolling_moment.y, mt = r.state.twisting_moment;
-    if (i < 100) CHECK(fs == doctest::Approx(Ks * du * T(i)).epsilon(tol<T>()));
-    else CHECK(fs == doctest::Approx(Fs_peak).epsilon(tol<T>()));
-    if (i < 80) CHECK(mr == doctest::Approx(Kr * dthr * T(i)).epsilon(tol<T>()));
-    else CHECK(mr == doctest::Approx(Mr_peak).epsilon(tol<T>()));
-    if (i < 60) CHECK(mt == doctest::Approx(Kt * dtht * T(i)).epsilon(tol<T>()));
-    else CHECK(mt == doctest::Approx(Mt_peak).epsilon(tol<T>()));
-    CHECK(std::abs(r.state.shear_force.y) == T(0));
-    CHECK(r.loads.moment.y == mr);
-    CHECK(r.loads.moment.z == mt);
-  }
-  // Reversal unloads elastically from the peak.
-  const auto back = rig.move(T(0), {-du, 0, 0});
-  CHECK(back.state.shear_force.x == doctest::Approx(Fs_peak - Ks * du).epsilon(tol<T>()));
-}
+using rig::R0;
+using rig::Rig;
+using rig::tol;
 
 TEST_CASE_TEMPLATE("parallel bond: stiffness is the sum, bond carries tension", T, float, double) {
   Rig<T> rig;
@@ -256,75 +173,6 @@ TEST_CASE_TEMPLATE("parallel breakage drops the bond loads at once; the contact 
   CHECK(r.loads.normal_force == doctest::Approx(Fn_p).epsilon(tol<T>()));
 }
 
-TEST_CASE_TEMPLATE("Modification 1: the three cases of Eq. 14", T, float, double) {
-  const T Db = T(0.29) * T(2) * R0<T>, Hb = T(0.05) * Db;
-  SUBCASE("compressive: no jump of the normal force") {
-    Rig<T> rig;
-    rig.form(Db, Hb);
-    const T Fn_target = T(0.3) * rig.bond.strength.Rnc;  // fn ~ 0.34 < 0.9
-    auto r = rig.move(Fn_target / rig.bond.normal_stiffness, {});
-    const T Fn = r.loads.normal_force;
-    for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(0), {T(1e-9), 0, 0});
-    REQUIRE(r.event.mode == FailureMode::coupled);
-    CHECK(r.loads.normal_force == doctest::Approx(Fn).epsilon(tol<T>()));
-    CHECK(r.state.reference_overlap ==
-          doctest::Approx(rig.k.overlap - Fn / rig.Kn_p()).epsilon(sizeof(T) == 4 ? 1e-4 : 1e-10));
-    // The post-breakage contact follows Fn,p = Kn,p (un - un0) (Eq. 14).
-    r = rig.move(T(1e-9), {});
-    CHECK(r.loads.normal_force == doctest::Approx(Fn + rig.Kn_p() * T(1e-9)).epsilon(sizeof(T) == 4 ? 1e-4 : 1e-10));
-  }
-  SUBCASE("tensile: un0 = -Hb, contact resumes when the gap closes back to Hb") {
-    Rig<T> rig;
-    rig.form(Db, Hb);
-    typename Rig<T>::Law::Result r;
-    for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(-1e-9), {});
-    REQUIRE(r.event.mode == FailureMode::tension);
-    CHECK(r.state.reference_overlap == doctest::Approx(-Hb).epsilon(tol<T>()));
-    CHECK(r.loads.normal_force == T(0));
-    const T gap_now = -rig.k.overlap;
-    r = rig.move(gap_now - Hb - T(1e-9), {});  // gap Hb + 1 nm: still open
-    CHECK(r.loads.normal_force == T(0));
-    r = rig.move(T(2e-9), {});  // gap Hb - 1 nm: the fragments touch
-    CHECK(r.loads.normal_force == doctest::Approx(rig.Kn_p() * 1e-9).epsilon(sizeof(T) == 4 ? 2e-3 : 1e-6));
-  }
-  SUBCASE("crushed (fn > 0.9): un0 = 0, no modification") {
-    Rig<T> rig;
-    rig.form(Db, Hb);
-    typename Rig<T>::Law::Result r;
-    for (int i = 0; i < 1000000 && !r.event.occurred(); ++i) r = rig.move(T(1e-9), {});
-    REQUIRE(r.event.mode == FailureMode::compression);
-    CHECK(r.event.fn >= T(1));
-    CHECK(r.state.reference_overlap == T(0));
-    CHECK(r.loads.normal_force == doctest::Approx(std::max(T(0), rig.Kn_p() * rig.k.overlap)).epsilon(tol<T>()));
-  }
-}
-
-TEST_CASE_TEMPLATE("Modification 2: Rc starts at Rb, shrinks monotonically to beta_c R, never grows back", T, float,
-                   double) {
-  Rig<T> rig;
-  const T Db = T(0.4) * T(2) * R0<T>;  // Rb = 0.4 R > beta_c R = 0.15 R
-  rig.form(Db, T(0));
-  rig.move(T(2e-7), {});
-  typename Rig<T>::Law::Result r;
-  for (int i = 0; i < 100000 && !r.event.occurred(); ++i) r = rig.move(T(0), {T(2e-10), 0, 0});
-  REQUIRE(r.event.occurred());
-  CHECK(r.state.initial_contact_radius == doctest::Approx(Db / T(2)).epsilon(tol<T>()));
-  const auto radius_now = [&] {
-    const auto k = rig.law.stiffness(rig.s, nullptr, R0<T>, R0<T>);
-    return std::sqrt(k.rolling / (T(0.25) * rig.Kn_p()));
-  };
-  T previous = radius_now();
-  CHECK(previous == doctest::Approx(Db / T(2)).epsilon(1e-4));
-  // Slide back and forth: Rc never increases, and ends at beta_c R.
-  for (int cycle = 0; cycle < 60; ++cycle)
-    for (int i = 0; i < 100; ++i) {
-      rig.move(T(0), {(cycle % 2 ? T(-1) : T(1)) * T(2e-8), 0, 0});
-      const T now = radius_now();
-      CHECK(now <= previous * (T(1) + 4 * test::eps<T>));
-      previous = now;
-    }
-  CHECK(previous == doctest::Approx(rig.Rc()).epsilon(1e-4));
-}
 
 namespace {
 
@@ -394,102 +242,6 @@ TEST_CASE_TEMPLATE("a history vector lying along the new normal gives no NaN", T
   CHECK(std::isfinite(bondlaw::norm(flipped.loads.force)));
 }
 
-// The frame turn against Rodrigues' formula in long double: the Cayley
-// rotation by theta is the rotation about theta by 2 atan(|theta|/2); then
-// the increment is added and the sum projected onto the plane normal to n.
-template <class T>
-Vec3<long double> reference_advance(const Vec3<T>& theta, const Vec3<T>& normal, const Vec3<T>& v,
-                                    const Vec3<T>& rate, T scale) {
-  using L = long double;
-  const Vec3<L> t{theta.x, theta.y, theta.z}, n{normal.x, normal.y, normal.z}, x{v.x, v.y, v.z};
-  const L size = bondlaw::norm(t);
-  const L angle = 2 * std::atan(size / 2);
-  Vec3<L> turned = x;
-  if (size > 0) {
-    const Vec3<L> axis = t * (L(1) / size);
-    turned = x * std::cos(angle) + bondlaw::cross(axis, x) * std::sin(angle) +
-             axis * (bondlaw::dot(axis, x) * (1 - std::cos(angle)));
-  }
-  const Vec3<L> w = turned + Vec3<L>{rate.x, rate.y, rate.z} * L(scale);
-  return w - n * bondlaw::dot(w, n);
-}
-
-TEST_CASE_TEMPLATE("frame turn: Rodrigues' rotation, increment, projection; the paired and four-wide advances "
-                   "equal single ones",
-                   T, float, double) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  const auto random_vector = [&](double size) { return Vec3<T>{T(size * u(rng)), T(size * u(rng)), T(size * u(rng))}; };
-  long double worst = 0, worst_pair = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    const double angle_scale = trial % 4 == 0 ? 1.0 : (trial % 4 == 1 ? 1e-3 : (trial % 4 == 2 ? 1e-7 : 0.0));
-    const Vec3<T> theta = random_vector(angle_scale);
-    Vec3<T> n = random_vector(1);
-    n = n * (T(1) / bondlaw::norm(n));
-    const Vec3<T> a = random_vector(3), b = random_vector(1e-3), rate_a = random_vector(1), rate_b = random_vector(2);
-    const T scale_a = T(0.5), scale_b = T(1e-4);
-    const auto turn = bondlaw::detail::frame_turn(theta, n);
-    const Vec3<T> single_a = turn(a, rate_a, scale_a), single_b = turn(b, rate_b, scale_b);
-    const auto pair = bondlaw::detail::advance_pair(turn, a, rate_a, scale_a, b, rate_b, scale_b);
-    const auto error = [](const Vec3<T>& value, const Vec3<long double>& reference, long double size) {
-      return bondlaw::norm(Vec3<long double>{value.x, value.y, value.z} - reference) / size;
-    };
-    const long double size_a = bondlaw::norm(a) + bondlaw::norm(rate_a) * scale_a;
-    const long double size_b = bondlaw::norm(b) + bondlaw::norm(rate_b) * scale_b;
-    worst = std::max({worst, error(single_a, reference_advance(theta, n, a, rate_a, scale_a), size_a),
-                      error(single_b, reference_advance(theta, n, b, rate_b, scale_b), size_b)});
-    worst_pair = std::max({worst_pair, error(pair.first, {single_a.x, single_a.y, single_a.z}, size_a),
-                           error(pair.second, {single_b.x, single_b.y, single_b.z}, size_b)});
-    // Four at once (the parallel bond's set): lanes 0 and 2 take the first
-    // rate, 1 and 3 the second, each lane its own scale.
-    const Vec3<T> c = random_vector(1e3), d = random_vector(1e-6);
-    const T scale_c = T(3), scale_d = T(1e-9);
-    const auto quad = bondlaw::detail::advance_quad(turn, a, b, c, d, rate_a, rate_b, scale_a, scale_b, scale_c, scale_d);
-    const Vec3<T> singles[4] = {single_a, single_b, turn(c, rate_a, scale_c), turn(d, rate_b, scale_d)};
-    const long double sizes[4] = {size_a, size_b, bondlaw::norm(c) + bondlaw::norm(rate_a) * scale_c,
-                                  bondlaw::norm(d) + bondlaw::norm(rate_b) * scale_d};
-    for (int lane = 0; lane < 4; ++lane)
-      worst_pair = std::max(worst_pair, error(quad.v[lane], {singles[lane].x, singles[lane].y, singles[lane].z},
-                                              sizes[lane]));
-    // The result lies in the new tangent plane.
-    CHECK(std::abs(bondlaw::dot(single_a, n)) <= T(8) * test::eps<T> * T(size_a));
-  }
-  CHECK(worst <= 4 * test::eps<T>);
-  CHECK(worst_pair <= 2 * test::eps<T>);  // the same operations lane by lane; only FMA contraction may differ
-}
-
-TEST_CASE_TEMPLATE("energy: a closed elastic cycle returns its work; sliding dissipates", T, float, double) {
-  const auto work_of_cycle = [](bool slide) {
-    Rig<T> rig;
-    rig.form(T(0.29) * T(2) * R0<T>, T(0));
-    rig.move(T(2e-7), {});
-    const T amplitude = slide ? T(4e-7) : T(2e-10);
-    long double work = 0;
-    auto previous = rig.move(T(0), {});
-    const int n = 400;
-    for (int i = 1; i <= n; ++i) {
-      const long double phase = 2 * 3.14159265358979323846L * i / n;
-      const long double prev_phase = 2 * 3.14159265358979323846L * (i - 1) / n;
-      const T du = amplitude * T(std::sin(phase) - std::sin(prev_phase));
-      const T dn = T(0.3) * amplitude * T(std::cos(phase) - std::cos(prev_phase));
-      const T dr = T(5e3) * amplitude * T(std::sin(2 * phase) - std::sin(2 * prev_phase));
-      const auto r = rig.move(dn, {du, 0, 0}, {0, dr, dr});
-      // Trapezoidal work of the loads on the imposed motion.
-      work += 0.5L * (static_cast<long double>(previous.loads.force.x) + r.loads.force.x) * du +
-              0.5L * (static_cast<long double>(previous.loads.normal_force) + r.loads.normal_force) * dn +
-              0.5L * (static_cast<long double>(previous.loads.moment.y) + r.loads.moment.y) * dr +
-              0.5L * (static_cast<long double>(previous.loads.moment.z) + r.loads.moment.z) * dr;
-      previous = r;
-    }
-    const long double scale = static_cast<long double>(rig.Kn_p()) * amplitude * amplitude;
-    return work / scale;
-  };
-  const long double elastic = work_of_cycle(false), sliding = work_of_cycle(true);
-  MESSAGE("cycle work / (Kn,p a^2): elastic ", static_cast<double>(elastic), ", sliding ", static_cast<double>(sliding));
-  CHECK(std::fabs(elastic) <= (sizeof(T) == 4 ? 1e-3L : 1e-9L));
-  CHECK(sliding > 1e-3L);
-}
-
 TEST_CASE_TEMPLATE("pair symmetry: swapping the spheres gives equal and opposite loads", T, float, double) {
   bondlaw::ContactLaw<T> law;
   const T R1 = T(1e-4), R2 = T(1.6e-4);
@@ -517,23 +269,6 @@ TEST_CASE_TEMPLATE("pair symmetry: swapping the spheres gives equal and opposite
     x1 += v1 * dt;
     x2 += v2 * dt;
   }
-}
-
-TEST_CASE_TEMPLATE("sphere_loads: force balance and torques about each centre", T, float, double) {
-  bondlaw::ContactKinematics<T> k;
-  k.normal = {0, 0, 1};
-  k.radius1 = T(1);
-  k.radius2 = T(2);
-  k.overlap = T(0.2);
-  const bondlaw::ContactLoads<T> loads{{T(1), 0, T(5)}, {0, T(0.5), T(0.25)}, T(5)};
-  const auto s = bondlaw::sphere_loads(loads, k);
-  CHECK(s.force1 == -s.force2);
-  // Sphere 1: contact point at +0.9 z, force -F: torque = 0.9 z x (-x) - M = -0.9 y - M.
-  CHECK(s.torque1.y == doctest::Approx(-0.9 - 0.5));
-  CHECK(s.torque1.z == doctest::Approx(-0.25));
-  // Sphere 2: contact point at -1.9 z from its centre, force +F: torque = -1.9 z x x + M = -1.9 y + M.
-  CHECK(s.torque2.y == doctest::Approx(-1.9 + 0.5));
-  CHECK(s.torque2.z == doctest::Approx(0.25));
 }
 
 namespace {
@@ -649,72 +384,6 @@ TEST_CASE_TEMPLATE("step_in_place: the pure steps' numbers, bit for bit, through
       }
       CHECK(breakages == 1);
       CHECK(steps_after == 50);
-    }
-  }
-}
-
-TEST_CASE_TEMPLATE("elastic_energy: the work done on an elastic path is the energy stored, spring by spring", T, float,
-                   double) {
-  // Unbonded, parallel and serial contacts loaded along a path that stays
-  // elastic (below every slider and strength): the trapezoidal work of the
-  // loads on the imposed increments (exact for linear springs) against the
-  // change of elastic_energy().
-  for (int kind = 0; kind < 3; ++kind) {
-    Rig<T> rig;
-    const T Db = T(0.29) * T(2) * R0<T>, Hb = kind == 2 ? T(0.05) * Db : T(0);
-    if (kind > 0) rig.form(Db, Hb);
-    else rig.k.overlap = T(0);
-    const auto energy = [&] {
-      return rig.law.elastic_energy(rig.s, kind > 0 ? &rig.bond : nullptr, rig.k.overlap, R0<T>, R0<T>);
-    };
-    const T E0 = energy().total();
-    long double work = 0;
-    auto previous = rig.move(T(0), {});
-    const int n = 200;
-    for (int i = 1; i <= n; ++i) {
-      const T du = T(i <= n / 2 ? 1e-11 : -0.5e-11), dr = T(i <= n / 2 ? 1e-7 : -0.3e-7);
-      const T overlap_before = rig.k.overlap;
-      const auto r = rig.move(T(2e-10), {du, T(0.5) * du, 0}, {dr, 0, T(0.7) * dr});
-      const long double dn = (long double)rig.k.overlap - overlap_before;  // as rounded into the overlap
-      REQUIRE(!r.event.occurred());
-      work += 0.5L * ((long double)previous.loads.force.x + r.loads.force.x) * du +
-              0.5L * ((long double)previous.loads.force.y + r.loads.force.y) * (0.5L * du) +
-              0.5L * ((long double)previous.loads.normal_force + r.loads.normal_force) * dn +
-              0.5L * ((long double)previous.loads.moment.x + r.loads.moment.x) * dr +
-              0.5L * ((long double)previous.loads.moment.z + r.loads.moment.z) * (0.7L * dr);
-      previous = r;
-    }
-    const auto e = energy();
-    INFO("kind ", kind, ": work ", (double)work, ", energy change ", (double)(e.total() - E0));
-    CHECK(test::relative_error(e.total() - E0, work) < (sizeof(T) == 4 ? 1e-4 : 1e-10));
-    // Each spring by hand: 0.5 load^2 / stiffness.
-    const T Kn_p = rig.Kn_p(), Ks_p = Kn_p / T(5), Rc = rig.Rc();
-    const T Kr_p = T(0.25) * Kn_p * Rc * Rc, Kt_p = T(0.5) * Ks_p * Rc * Rc;
-    const T t = sizeof(T) == 4 ? T(1e-5) : T(1e-13);
-    if (kind == 2) {  // series: one load per direction, shared by both springs
-      const T Fn = rig.bond.normal_stiffness * (rig.k.overlap + Hb);
-      CHECK(test::relative_error(e.particle.normal, T(0.5) * Fn * Fn / Kn_p) < t);
-      CHECK(test::relative_error(e.particle.normal + e.bond.normal, T(0.5) * Fn * Fn / rig.bond.normal_stiffness) < t);
-      const T Ms = squared_norm(rig.s.bond_shear_force), Mr = squared_norm(rig.s.bond_rolling_moment);
-      CHECK(test::relative_error(e.particle.shear, T(0.5) * Ms / Ks_p) < t);
-      CHECK(test::relative_error(e.particle.rolling, T(0.5) * Mr / Kr_p) < t);
-      CHECK(test::relative_error(e.particle.twisting + e.bond.twisting,
-                                 T(0.5) * rig.s.bond_twisting_moment * rig.s.bond_twisting_moment /
-                                     rig.bond.twisting_stiffness) < t);
-    } else {
-      CHECK(test::relative_error(e.particle.normal, T(0.5) * Kn_p * rig.k.overlap * rig.k.overlap) < t);
-      CHECK(test::relative_error(e.particle.shear, T(0.5) * squared_norm(rig.s.shear_force) / Ks_p) < t);
-      CHECK(test::relative_error(e.particle.rolling, T(0.5) * squared_norm(rig.s.rolling_moment) / Kr_p) < t);
-      CHECK(test::relative_error(e.particle.twisting, T(0.5) * rig.s.twisting_moment * rig.s.twisting_moment / Kt_p) <
-            t);
-      if (kind == 1) {
-        const T d = rig.k.overlap;
-        CHECK(test::relative_error(e.bond.normal, T(0.5) * rig.bond.normal_stiffness * d * d) < t);
-        CHECK(test::relative_error(e.bond.rolling, T(0.5) * squared_norm(rig.s.bond_rolling_moment) /
-                                                       rig.bond.rolling_stiffness) < t);
-      } else {
-        CHECK(e.bond.total() == T(0));
-      }
     }
   }
 }

@@ -18,31 +18,3 @@ TEST_CASE_TEMPLATE("harmonic mean radius, Ds, m, n and Eq. 15 by hand", T, float
   CHECK(bondlaw::bond_thickness(T(0), T(0.1), T(2)) == doctest::Approx(0.1).epsilon(2 * test::eps<T>));
   CHECK(bondlaw::bond_thickness(T(1), T(0.1), T(2)) == doctest::Approx(2.1).epsilon(2 * test::eps<T>));
 }
-
-TEST_CASE("Eq. 16: density of the truncated normal and the sampler") {
-  const double b0 = 0.29, w = 0.2;
-  CHECK(bondlaw::bond_size_density(b0, b0, w) == doctest::Approx(3 / (std::sqrt(2 * std::numbers::pi) * w)));
-  CHECK(bondlaw::bond_size_density(b0 + w * 1.0001, b0, w) == 0.0);
-  CHECK(bondlaw::bond_size_density(b0 + w, b0, w) == doctest::Approx(bondlaw::bond_size_density(b0, b0, w) * std::exp(-4.5)));
-  // Density integrates to erf(3/sqrt 2) = 0.9973 over the window (midpoint rule).
-  double integral = 0;
-  const int cells = 20000;
-  for (int i = 0; i < cells; ++i) integral += bondlaw::bond_size_density(b0 - w + (i + 0.5) * 2 * w / cells, b0, w) * 2 * w / cells;
-  CHECK(integral == doctest::Approx(std::erf(3 / std::sqrt(2.0))).epsilon(1e-7));
-
-  bondlaw::BondSizeSampler<double> sample(b0, w);
-  std::mt19937_64 rng(7);
-  double sum = 0, sum2 = 0;
-  const int draws = 200000;
-  for (int i = 0; i < draws; ++i) {
-    const double b = sample(rng);
-    REQUIRE(std::abs(b - b0) <= w);
-    sum += b;
-    sum2 += b * b;
-  }
-  const double mean = sum / draws, sd = std::sqrt(sum2 / draws - mean * mean);
-  CHECK(mean == doctest::Approx(b0).epsilon(0.002));
-  // Truncation at 3 sigma reduces the standard deviation by 1.3 %.
-  CHECK(sd == doctest::Approx(w / 3 * 0.9865).epsilon(0.01));
-  CHECK_THROWS_AS(bondlaw::BondSizeSampler<double>(0.9, 0.2), std::invalid_argument);
-}

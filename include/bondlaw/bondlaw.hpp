@@ -13,6 +13,7 @@
 //   Section 4.1 parameters                    parameters.hpp
 //   Section 2.5 post-failure rules            post_failure.hpp
 //   the contact state, events (one table)     state.hpp
+//   the elastic energy of a contact           energy.hpp
 //   objectivity: the frame turn               frame_turn.hpp
 //   Fig. 3: one contact-step, written once    step.hpp
 //   the law a host calls                      contact.hpp (feature switches in features.hpp)
@@ -28,6 +29,7 @@
 #include "contact.hpp"
 #include "config.hpp"
 #include "distribution.hpp"
+#include "energy.hpp"
 #include "failure.hpp"
 #include "features.hpp"
 #include "frame_turn.hpp"

@@ -272,21 +272,17 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto contact_step(const Parameters& law, Cont
       if constexpr (F.rolling)
         rolling_turned = advance(s.rolling_moment, rolling_rate, particle_rolling_stiffness(Kn_p, Rc) * k.dt);
     }
-    const Vec3<T> Fs_p = limit_magnitude<E>(shear_turned, sliding_limit(p.friction, Fn_p));
-    commit(s.shear_force, Fs_p);
+    T twisting_before = T(0);
+    if constexpr (F.twisting) twisting_before = s.twisting_moment;
+    const UnbondedSpringLoads<T> u = unbonded_spring_loads<E, F.rolling, F.twisting>(
+        p, Fn_p, Ks_p, Rc, shear_turned, rolling_turned, twisting_before, twist_increment);
+    commit(s.shear_force, u.shear_force);
+    if constexpr (F.rolling) commit(s.rolling_moment, u.rolling_moment);
+    if constexpr (F.twisting) commit(s.twisting_moment, u.twisting_moment);
     Fn = Fn_p;
-    Fs = Fs_p;
-    if constexpr (F.rolling) {
-      const Vec3<T> Mr_p = limit_magnitude<E>(rolling_turned, rolling_limit(p.crushing_factor, Fn_p, Rc));
-      commit(s.rolling_moment, Mr_p);
-      Mr = Mr_p;
-    }
-    if constexpr (F.twisting) {
-      const T Mt_p = limit_value(s.twisting_moment + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
-                                 twisting_limit(p.friction, Fn_p, Rc));
-      commit(s.twisting_moment, Mt_p);
-      Mt = Mt_p;
-    }
+    Fs = u.shear_force;
+    Mr = u.rolling_moment;
+    Mt = u.twisting_moment;
   }
 
   // The bond springs beside the unbonded contact: an intact parallel bond

@@ -96,6 +96,30 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE constexpr T limit_value(T v, T limit) noexcep
   return std::min(std::max(v, -limit), limit);
 }
 
+// Table 1's response in one step: the shear and rolling springs come turned
+// and incremented (frame_turn.hpp), the twisting spring is advanced here;
+// each is then held to its peak (slider, roller, twister) at the normal force
+// Fn,p and contact radius Rc.
+template <class T>
+struct UnbondedSpringLoads {
+  Vec3<T> shear_force;     // Fs,p
+  Vec3<T> rolling_moment;  // Mr,p (zero without rolling)
+  T twisting_moment;       // Mt,p (zero without twisting)
+};
+
+template <Evaluation E, bool Rolling, bool Twisting, class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE UnbondedSpringLoads<T> unbonded_spring_loads(
+    const typename ParticleParameters<T>::Values& p, T Fn_p, T Ks_p, T Rc, const Vec3<T>& shear_turned,
+    [[maybe_unused]] const Vec3<T>& rolling_turned, [[maybe_unused]] T twisting_before,
+    [[maybe_unused]] T twist_increment) noexcept {
+  UnbondedSpringLoads<T> l{limit_magnitude<E>(shear_turned, sliding_limit(p.friction, Fn_p)), {}, T(0)};
+  if constexpr (Rolling) l.rolling_moment = limit_magnitude<E>(rolling_turned, rolling_limit(p.crushing_factor, Fn_p, Rc));
+  if constexpr (Twisting)
+    l.twisting_moment = limit_value(twisting_before + twist_increment * particle_twisting_stiffness(Ks_p, Rc),
+                                    twisting_limit(p.friction, Fn_p, Rc));
+  return l;
+}
+
 }  // namespace detail
 
 }  // namespace bondlaw
