@@ -15,6 +15,8 @@
 
 // The loop's iterations are independent (each contact its own columns):
 // said to each compiler, so that it needs no alias checks between ~45 columns.
+// (Clang's pragma also asks it to vectorize; where it cannot, at the x86-64
+// baseline, the loop stays scalar: -Wpass-failed is silenced for the kernel.)
 #if defined(__clang__)
 #define BONDLAW_VECTORIZE _Pragma("clang loop vectorize(assume_safety)")
 #elif defined(__GNUC__)
@@ -28,6 +30,11 @@
 #define BONDLAW_KERNEL_SCHEDULING __attribute__((optimize("schedule-insns", "sched-pressure")))
 #else
 #define BONDLAW_KERNEL_SCHEDULING
+#endif
+
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
 #endif
 
 namespace bondlaw {
@@ -155,3 +162,7 @@ std::size_t step_batch_bonds(const ContactLaw<T, F, Shrink>& law, const ContactV
 }
 
 }  // namespace bondlaw
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
