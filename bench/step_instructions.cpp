@@ -27,6 +27,7 @@ int run(scenes::Case c, std::size_t contacts, int sweeps) {
 template <class T>
 int dispatch(scenes::Case c, const std::string& features, std::size_t contacts, int sweeps) {
   if (features == "full") return run<T, bondlaw::full_model>(c, contacts, sweeps);
+  if (features == "energy") return run<T, bondlaw::full_model_with_energy>(c, contacts, sweeps);
   if (features == "bond_share" && c != scenes::Case::unbonded_sliding)
     return run<T, bondlaw::full_model, true>(c, contacts, sweeps);
   if (features == "unbonded_only") return run<T, bondlaw::unbonded_only>(c, contacts, sweeps);
@@ -48,8 +49,9 @@ int main(int argc, char** argv) {
                         "Steps a benchmark scene SWEEPS times (for valgrind --tool=callgrind); instructions per "
                         "contact-step = (Ir(SWEEPS) - Ir(0)) / (CONTACTS SWEEPS).");
     p.choice("--case", name, "scene", {"unbonded_sliding", "parallel_intact", "serial_intact"})
-        .choice("--features", features, "feature set (bond_share: full model, the bond's share only)",
-                {"full", "minimal", "unbonded_only", "bond_share"})
+        .choice("--features", features,
+                "feature set (bond_share: full model, the bond's share only; energy: full model with energy accounting)",
+                {"full", "energy", "minimal", "unbonded_only", "bond_share"})
         .choice("--scalar", scalar, "number type", {"double", "float"})
         .integer("--contacts", contacts, "", "contacts in the scene", 1LL, 100000000LL)
         .integer("--sweeps", sweeps, "", "sweeps over the scene", 0LL, 1000000LL);

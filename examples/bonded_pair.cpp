@@ -1,6 +1,7 @@
 // Drives one bonded pair of equal spheres along an imposed relative motion
 // until the bond breaks; prints the load history as CSV and a final line
-//   broken mode=<tension|compression|coupled> at=<displacement m | rotation rad> fn= fs2= fr2= ft2=
+//   broken mode=<tension|compression|coupled> at=<displacement m | rotation rad> fn= fs2= fr2= ft2= released=
+// (released: the elastic energy the breakage let go [J], the energy feature's).
 //
 // bonded_pair [--bond serial|parallel] [--path ...] [--radius R] ... (bonded_pair --help lists them all)
 //
@@ -63,7 +64,7 @@ int drive(const Options& o) {
   const bondlaw::BondMaterial<double> material({.youngs_modulus = o.eb_over_ep * particle->youngs_modulus,
                                                 .compressive_strength = o.sigma_c,
                                                 .tensile_strength = o.sigma_t});
-  const bondlaw::ContactLaw<double> law(particle, material);
+  const bondlaw::ContactLaw<double, bondlaw::full_model_with_energy> law(particle, material);
   const double R = o.radius, Db = o.beta_b * 2 * R;
   const double Hb = o.gap ? *o.gap : (o.bond == "serial" ? 0.05 * Db : 0.0);
   if ((o.bond == "serial") != (Hb > 0))
@@ -129,8 +130,8 @@ int drive(const Options& o) {
     if (r.event.occurred()) {
       csv.close();
       const auto& d = r.event.diagnostics;
-      std::printf("broken mode=%s at=%.17g fn=%.17g fs2=%.17g fr2=%.17g ft2=%.17g\n", bondlaw::to_string(r.event.mode),
-                  imposed, r.event.fn, d.fs2, d.fr2, d.ft2);
+      std::printf("broken mode=%s at=%.17g fn=%.17g fs2=%.17g fr2=%.17g ft2=%.17g released=%.17g\n",
+                  bondlaw::to_string(r.event.mode), imposed, r.event.fn, d.fs2, d.fr2, d.ft2, r.event.released_energy);
       return 0;
     }
   }

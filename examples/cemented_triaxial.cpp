@@ -6,8 +6,10 @@
 // cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] ... (--help lists them all)
 //
 // Writes DIR/triaxial_<content>.csv (axial strain, q, volumetric strain,
-// broken bond fraction) and DIR/breakage_<content>.csv (mode, fn, fs2, fr2,
-// ft2, strain) and prints the peak deviator stress of each content.
+// broken bond fraction, the energy budget of the shear stage) and
+// DIR/breakage_<content>.csv (mode, fn, fs2, fr2, ft2, strain, released
+// energy) and prints the peak deviator stress and the energy balance of each
+// content.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,6 +37,8 @@ struct Options {
   unsigned seed = 1;
   long shear_steps = 40000;
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
+  double time_step_fraction = 0.2;  // of the smallest critical time step
+  std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
   std::string out = ".";
 };
 
@@ -57,6 +61,13 @@ bool parse(int argc, char** argv, Options& o) {
       .real("--strain", o.strain, "", "axial strain of the shear stage (ln of the height ratio)",
             cli::open_closed(0, 0.9))
       .integer("--shear-steps", o.shear_steps, "", "time steps of the shear stage", 1L, 1000000000L)
+      .real("--time-step-fraction", o.time_step_fraction, "",
+            "time step of the compression and shear stages as a fraction of the critical one (the loading rate "
+            "is --strain over --shear-steps steps)",
+            cli::open_closed(0, 1))
+      .choice("--chi-c-signs", o.chi_c_signs,
+              "signs of C2 and C3 in Eq. 10a: printed, exp(C2 m) n^C3, or negative, exp(-C2 m) n^-C3",
+              {"printed", "negative"})
       .path("--out", o.out, "output directory (created if missing)")
       .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
                0L, 1000000000L);
@@ -71,7 +82,9 @@ dem::Law make_law(const Options& o, double friction) {
   const bondlaw::BondMaterial<double> material({.youngs_modulus = o.eb_over_ep * particle->youngs_modulus,
                                                 .compressive_strength = o.sigma_c,
                                                 .tensile_strength = o.sigma_t});
-  return dem::Law(particle, material);
+  bondlaw::FailureFit<double>::Values fit;
+  if (o.chi_c_signs == "negative") fit.C2 = -fit.C2, fit.C3 = -fit.C3;
+  return dem::Law(particle, material, bondlaw::FailureFit<double>(fit));
 }
 
 // Servo every axis to `stress` until all three agree within 1 % (or the step budget ends).
@@ -137,13 +150,14 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
     std::printf("  uncemented\n");
   }
   s.reset_profile();
-  s.dt = 0.2 * s.critical_time_step();
+  s.dt = o.time_step_fraction * s.critical_time_step();
   consolidate(s, o.confining, 60000);
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
   cli::OutputFile curve(o.out + "/triaxial_" + tag + ".csv");
-  curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction\n");
+  curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
+              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual\n");
   const long progress_every = std::max(1L, o.shear_steps / 5);
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
@@ -154,13 +168,18 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
     s.wall_velocity_low.z = 0.5 * rate * H;
     s.wall_velocity_high.z = -0.5 * rate * H;
     s.axial_strain_now = (H0 - H) / H0;
-    s.step();
-    if (i % 200 == 0) {
+    const bool row = i % 200 == 0 || i == o.shear_steps;
+    s.step(row);  // row: the energies held are measured too
+    if (i == 0) s.start_energy_budget();
+    if (row) {
       const double ea = (H0 - (s.high.z - s.low.z)) / H0;
       const double q = s.wall_stress(2) - 0.5 * (s.wall_stress(0) + s.wall_stress(1));
       const double ev = (V0 - s.volume()) / V0;
       const double broken = s.bonds.empty() ? 0.0 : 1.0 - double(s.intact_bonds()) / double(bonds0);
-      curve.print("%.6f,%.4f,%.6f,%.5f\n", ea, q / 1e3, ev, broken);
+      const dem::EnergyBudget e = s.energy();
+      curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e\n", ea, q / 1e3, ev, broken,
+                  e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
+                  e.residual());
       c.peak_q = std::max(c.peak_q, q);
       if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
       c.residual_q = q;
@@ -172,12 +191,16 @@ Curve run_content(Simulation s, const Options& o, double content, Cementation& c
     }
   }
   curve.close();
+  const dem::EnergyBudget e = s.energy();
+  std::printf("  energy: boundary=%.6e elastic=%.6e sliding=%.6e rolling=%.6e twisting=%.6e damping=%.6e kinetic=%.6e "
+              "released=%.6e residual=%.3e\n",
+              e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
+              e.residual());
   cli::OutputFile breakage(o.out + "/breakage_" + tag + ".csv");
-  breakage.print("mode,type,fn,fs2,fr2,ft2,axial_strain\n");
-  for (const auto& e : s.breakages)
-    breakage.print("%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f\n", bondlaw::to_string(e.mode),
-                   bondlaw::to_string(e.kind), e.fn, e.fs2, e.fr2, e.ft2,
-                   e.axial_strain);
+  breakage.print("mode,type,fn,fs2,fr2,ft2,axial_strain,released_J\n");
+  for (const auto& b : s.breakages)
+    breakage.print("%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6e\n", bondlaw::to_string(b.mode), bondlaw::to_string(b.kind),
+                   b.fn, b.fs2, b.fr2, b.ft2, b.axial_strain, b.released_energy);
   breakage.close();
   const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
   std::printf("  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "

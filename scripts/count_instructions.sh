@@ -12,7 +12,7 @@ count() {  # case features scalar sweeps -> Ir
 printf "%-18s %-14s %-7s %s\n" case features scalar instructions/contact-step
 for scalar in double float; do
   for c in unbonded_sliding parallel_intact serial_intact; do
-    for f in full minimal $([ $c = unbonded_sliding ] && echo unbonded_only || echo bond_share); do
+    for f in full energy minimal $([ $c = unbonded_sliding ] && echo unbonded_only || echo bond_share); do
       base=$(count $c $f $scalar 2)
       more=$(count $c $f $scalar 12)
       printf "%-18s %-14s %-7s %s\n" $c $f $scalar $(( (more - base) / (contacts * 10) ))

@@ -14,7 +14,7 @@ mkdir -p demo-output
 head -3 demo-output/bond_properties.txt
 ./build-demo/examples/cemented_triaxial --out demo-output "$@"
 gnuplot -e "dir='demo-output'" tools/triaxial_plots.gp
-for png in demo-output/triaxial_curves.png demo-output/breakage_statistics.png; do
+for png in demo-output/triaxial_curves.png demo-output/breakage_statistics.png demo-output/energy_budget.png; do
   [ -s "$png" ] || { echo "demo: $png was not written" >&2; exit 1; }
 done
-echo "plots: demo-output/triaxial_curves.png demo-output/breakage_statistics.png"
+echo "plots: demo-output/triaxial_curves.png demo-output/breakage_statistics.png demo-output/energy_budget.png"

@@ -28,9 +28,9 @@ endif()
 target_compile_definitions(test_config PRIVATE BONDLAW_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # The batched pass against the scalar step for every feature set the library
-# admits (52), in three programs; at the x86-64 baseline (no FMA to contract
+# admits (104), in four programs; at the x86-64 baseline (no FMA to contract
 # into) both paths round alike: bit for bit.
-foreach(part IN ITEMS 0 1 2)
+foreach(part IN ITEMS 0 1 2 3)
   add_executable(test_batch_features_${part} test_batch_features_${part}.cpp)
   target_link_libraries(test_batch_features_${part} PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
                         bondlaw_project_flags)

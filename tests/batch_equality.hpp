@@ -62,6 +62,7 @@ std::string differing_fields(const State& a, const State& b) {
 template <class T, bondlaw::Features F>
 bool same_event(const bondlaw::BreakageEvent<T, F>& a, const bondlaw::BreakageEvent<T, F>& b) {
   bool equal = a.mode == b.mode && a.kind == b.kind && same(a.fn, b.fn, scale_of(b.fn));
+  if constexpr (F.energy) equal = equal && same(a.released_energy, b.released_energy, scale_of(b.released_energy));
   if constexpr (F.diagnostics) {
     const auto &x = a.diagnostics, &y = b.diagnostics;
     equal = equal && same(x.fs2, y.fs2, scale_of(y.fs2)) && same(x.fr2, y.fr2, scale_of(y.fr2)) &&
@@ -168,16 +169,17 @@ void compare_paths(std::size_t n = 2000, int steps = 200) {
 
 // Every feature set the library admits (Features::consistent), as a list of values.
 constexpr auto all_feature_sets() {
-  std::array<bondlaw::Features, 128> all{};
+  std::array<bondlaw::Features, 256> all{};
   std::size_t count = 0;
-  for (int bits = 0; bits < 128; ++bits) {
+  for (int bits = 0; bits < 256; ++bits) {
     const bondlaw::Features f{.rolling = (bits & 1) != 0,
                               .twisting = (bits & 2) != 0,
                               .bonds = (bits & 4) != 0,
                               .serial = (bits & 8) != 0,
                               .modification1 = (bits & 16) != 0,
                               .modification2 = (bits & 32) != 0,
-                              .diagnostics = (bits & 64) != 0};
+                              .diagnostics = (bits & 64) != 0,
+                              .energy = (bits & 128) != 0};
     if (f.consistent()) all[count++] = f;
   }
   return std::pair{all, count};
@@ -191,7 +193,7 @@ void compare_feature_sets() {
     constexpr bondlaw::Features F = feature_sets.first[First];
     INFO("feature set ", First, ": rolling ", F.rolling, " twisting ", F.twisting, " bonds ", F.bonds, " serial ",
          F.serial, " modification1 ", F.modification1, " modification2 ", F.modification2, " diagnostics ",
-         F.diagnostics);
+         F.diagnostics, " energy ", F.energy);
     compare_paths<double, F>(600, 120);
     compare_paths<float, F>(600, 120);
     if constexpr (F.bonds) {

@@ -30,7 +30,7 @@ TEST_CASE("a state field left out of the comparison is found: the table lists ev
   using State = bondlaw::ContactState<double>;
   int fields = 0;
   bondlaw::for_each_state_field([&](const char*, const auto&) { ++fields; }, State{});
-  CHECK(fields == 10);
+  CHECK(fields == 11);
   State a{}, b{};
   b.bond_twisting_moment = 1e-9;
   CHECK(batch_test::differing_fields(a, b) == "bond_twisting_moment");
@@ -41,7 +41,7 @@ TEST_CASE("a state field left out of the comparison is found: the table lists ev
   b.bond = bondlaw::BondKind::serial;
   CHECK(batch_test::differing_fields(a, b) == "bond");
   // sizeof: the struct holds what the table lists, nothing else (Vec3: 3 numbers).
-  CHECK(sizeof(State) == (3 + 3 + 1 + 3 + 3 + 1 + 1 + 1 + 1 + 1) * sizeof(double));
+  CHECK(sizeof(State) == (3 + 3 + 1 + 3 + 3 + 1 + 1 + 1 + 3 + 1 + 1) * sizeof(double));
   CHECK(sizeof(bondlaw::ContactState<double, bondlaw::unbonded_only>) == 7 * sizeof(double));
 }
 

@@ -1,11 +1,11 @@
 // The batched path equals the scalar step bit for bit for feature sets
-// [18, 36) of every set the library admits (batch_equality.hpp; split in
-// three programs to keep each compile short).
+// [26, 52) of every set the library admits (batch_equality.hpp; split in
+// four programs to keep each compile short).
 #include <doctest/doctest.h>
 
 #include "batch_equality.hpp"
 
-TEST_CASE("batched path equals the scalar step: feature sets 18 to 35") {
-  static_assert(batch_test::feature_sets.second == 52, "the list of feature sets changed: split it anew");
-  batch_test::compare_feature_sets<18, 36>();
+TEST_CASE("batched path equals the scalar step: feature sets 26 to 51") {
+  static_assert(batch_test::feature_sets.second == 104, "the list of feature sets changed: split it anew");
+  batch_test::compare_feature_sets<26, 52>();
 }

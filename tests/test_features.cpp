@@ -39,10 +39,16 @@ TEST_CASE_TEMPLATE("state size follows the features", T, float, double) {
   constexpr Features full = bondlaw::full_model;
   static_assert(sizeof(ContactState<T, full>) - sizeof(ContactState<T, no_rolling_twisting(full)>) ==
                 2 * v3<T> + 2 * sizeof(T));
-  // Modification 2 costs two scalars (slip and the initial contact radius).
-  static_assert(sizeof(ContactState<T, full>) - sizeof(ContactState<T, without_mod2(full)>) == 2 * sizeof(T));
-  // The full model: 4 vectors, 5 scalars and the status byte (padded).
-  static_assert(sizeof(ContactState<T, full>) == 4 * v3<T> + 6 * sizeof(T));
+  // Modification 2 costs two scalars (S and the initial contact radius) and the displacement since breakage.
+  static_assert(sizeof(ContactState<T, full>) - sizeof(ContactState<T, without_mod2(full)>) ==
+                v3<T> + 2 * sizeof(T));
+  // The full model: 5 vectors, 5 scalars and the status byte (padded).
+  static_assert(sizeof(ContactState<T, full>) == 5 * v3<T> + 6 * sizeof(T));
+  // Energy accounting: three dissipation scalars and the released energy, nothing when off.
+  static_assert(sizeof(ContactState<T, bondlaw::full_model_with_energy>) - sizeof(ContactState<T, full>) ==
+                4 * sizeof(T));
+  static_assert(sizeof(bondlaw::BreakageEvent<T, bondlaw::full_model_with_energy>) >
+                sizeof(bondlaw::BreakageEvent<T, full>));
   static_assert(sizeof(ContactState<T, bondlaw::minimal_bonded>) == 2 * v3<T> + 2 * sizeof(T));
   // Bond constants: rolling/twisting stiffness and the radius for Modification 2 go with their features.
   static_assert(sizeof(BondConstants<T, full>) - sizeof(BondConstants<T, no_rolling_twisting(without_mod2(full))>) ==
@@ -82,9 +88,10 @@ TEST_CASE_TEMPLATE("memory layout of the full-model state, as documented in docs
   static_assert(offsetof(S, bond_twisting_moment) == 13 * t);
   static_assert(offsetof(S, reference_overlap) == 14 * t);
   static_assert(offsetof(S, slip) == 15 * t);
-  static_assert(offsetof(S, initial_contact_radius) == 16 * t);
-  static_assert(offsetof(S, bond) == 17 * t);
-  static_assert(sizeof(S) == 18 * t && alignof(S) == alignof(T));
+  static_assert(offsetof(S, slip_displacement) == 16 * t);
+  static_assert(offsetof(S, initial_contact_radius) == 19 * t);
+  static_assert(offsetof(S, bond) == 20 * t);
+  static_assert(sizeof(S) == 21 * t && alignof(S) == alignof(T));
   CHECK(true);
 }
 

@@ -24,7 +24,7 @@ TEST_CASE_TEMPLATE("the state's table: every member once, in order, only the fea
       s);
   CHECK(names == std::vector<std::string>{"shear_force", "rolling_moment", "twisting_moment", "bond_shear_force",
                                           "bond_rolling_moment", "bond_twisting_moment", "reference_overlap", "slip",
-                                          "initial_contact_radius", "bond"});
+                                          "slip_displacement", "initial_contact_radius", "bond"});
   for (std::size_t i = 1; i < offsets.size(); ++i) CHECK(offsets[i] > offsets[i - 1]);  // layout follows the table
   // The unbonded-only state keeps the three unbonded springs alone.
   names.clear();

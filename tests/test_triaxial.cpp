@@ -2,9 +2,10 @@
 // qualitative results, checked. Cementation raises the initial stiffness and
 // the peak deviator stress, more bond content raises them further; at
 // breakage fn is mostly below 0.25 (Fig. 23) and torsion contributes least
-// to coupled failures (Fig. 25).
+// to coupled failures (Fig. 25). The energy budget closes to 1 %.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -23,15 +24,32 @@ TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statisti
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   REQUIRE(pipe);
   std::map<int, double> peak, stiffness;
-  char line[512];
+  int balances = 0;
+  char line[1024];
   while (std::fgets(line, sizeof line, pipe.get())) {
     double content, q, k, residual;
     if (std::sscanf(line, "%lf,%lf,%lf,%lf", &content, &q, &k, &residual) == 4) {
       peak[int(content)] = q;
       stiffness[int(content)] = k;
     }
+    // The energy budget of the shear stage: the walls' work, accounted for to 1 %.
+    double e[9];
+    if (std::sscanf(line,
+                    " energy: boundary=%lf elastic=%lf sliding=%lf rolling=%lf twisting=%lf damping=%lf kinetic=%lf "
+                    "released=%lf residual=%lf",
+                    &e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7], &e[8]) == 9) {
+      ++balances;
+      INFO(line);
+      CHECK(e[0] > 0);
+      for (int i = 2; i < 8; ++i) CHECK(e[i] >= 0);  // dissipated, kinetic and released: never negative here
+      CHECK(e[2] > 0.1 * e[0]);                      // the sliders take a good share
+      CHECK(std::abs(e[8]) < 0.01);
+      const double accounted = e[1] + e[2] + e[3] + e[4] + e[5] + e[6] + e[7];
+      CHECK(std::abs((e[0] - accounted) / e[0] - e[8]) < 1e-5);  // the printed residual is the imbalance
+    }
   }
   REQUIRE(peak.size() == 3);
+  CHECK(balances == 3);
   CHECK(peak[0] < peak[1]);
   CHECK(peak[1] < peak[3]);
   CHECK(stiffness[0] < stiffness[1]);

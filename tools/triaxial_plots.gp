@@ -55,3 +55,34 @@ plot dir."/breakage_10.csv" every ::1 u (strcol(1) eq "coupled" ? 0.5*(2*$5+$6)/
      dir."/breakage_30.csv" every ::1 u (strcol(1) eq "coupled" ? 0.5*(2*$5+$6)/s($4,$5,$6) : NaN):(0.866*$6/s($4,$5,$6)) \
        w p pt 7 ps 0.4 title "coupled, 3%"
 unset multiplot
+
+# The energy budget of the shear stage (cemented_triaxial's CSV columns 5-13),
+# stacked: where the walls' work went.
+set terminal pngcairo size 1400,460 font "sans,11"
+set output dir."/energy_budget.png"
+set multiplot layout 1,3 title "Energy budget of the shear stage: the walls' work (line) and where it went (stacked)"
+unset label
+unset arrow
+set border
+set xtics
+set ytics
+set grid
+set size noratio
+set autoscale
+set xlabel "axial strain (%)"
+set ylabel "energy (uJ)"
+set key top left
+set style fill solid 0.7 noborder
+do for [i=1:3] {
+  f = dir."/triaxial_".word(files,i).".csv"
+  set title word(labels,i)
+  plot f every ::1 u ($1*100):(($6+$7+$8+$9+$10+$11+$12)*1e6) w filledcurves x1 lc rgb "#9467bd" title "released by breakage", \
+       f every ::1 u ($1*100):(($6+$7+$8+$9+$10+$11)*1e6) w filledcurves x1 lc rgb "#7f7f7f" title "kinetic", \
+       f every ::1 u ($1*100):(($6+$7+$8+$9+$10)*1e6) w filledcurves x1 lc rgb "#2ca02c" title "local damping", \
+       f every ::1 u ($1*100):(($6+$7+$8+$9)*1e6) w filledcurves x1 lc rgb "#d62728" title "twisting", \
+       f every ::1 u ($1*100):(($6+$7+$8)*1e6) w filledcurves x1 lc rgb "#ff7f0e" title "rolling", \
+       f every ::1 u ($1*100):(($6+$7)*1e6) w filledcurves x1 lc rgb "#1f77b4" title "sliding", \
+       f every ::1 u ($1*100):($6*1e6) w filledcurves x1 lc rgb "#17becf" title "elastic (change)", \
+       f every ::1 u ($1*100):($5*1e6) w l lw 2 lc rgb "black" title "boundary work"
+}
+unset multiplot

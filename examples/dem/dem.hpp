@@ -5,7 +5,9 @@
 // control, and per-step calls of the contact law exactly as docs/contact-law.md
 // describes. Optional OpenMP over contacts: loads are computed in parallel into
 // per-contact slots and summed in contact order, so results do not depend on
-// the number of threads.
+// the number of threads. The law keeps its energy budget (the energy
+// feature): Simulation::energy() balances the walls' work against the
+// elastic, kinetic and dissipated energies (docs/validation.md).
 #pragma once
 
 #include <bondlaw/bondlaw.hpp>
@@ -21,7 +23,7 @@
 namespace dem {
 
 using V = bondlaw::Vec3<double>;
-using Law = bondlaw::ContactLaw<double>;
+using Law = bondlaw::ContactLaw<double, bondlaw::full_model_with_energy>;
 
 struct Sphere {
   V x{}, v{}, w{};     // position, velocity, angular velocity
@@ -41,6 +43,23 @@ struct BreakageRecord {
   bondlaw::FailureMode mode{};
   bondlaw::BondKind kind{};
   double fn = 0, fs2 = 0, fr2 = 0, ft2 = 0;
+  double released_energy = 0;  // [J]
+};
+
+// The energy budget of a run [J], cumulative since the run began (or since
+// Simulation::start_energy_budget): the work the walls did on the spheres
+// against where it went. Energies held (elastic, kinetic) are the change
+// since the start.
+struct EnergyBudget {
+  double boundary_work = 0;  // work of the walls on the spheres (trapezoid on each step's wall displacement)
+  double elastic = 0;        // contact springs (particle and bond) and sphere-wall springs
+  double kinetic = 0;        // translational and rotational, at the half step (leapfrog)
+  double damping = 0;        // work of Cundall's local damping
+  double sliding = 0, rolling = 0, twisting = 0;  // the contacts' sliders, rollers (with Mod. 2's wear), twisters
+  double released = 0;       // elastic energy let go at bond breakage
+  double accounted() const { return elastic + kinetic + damping + sliding + rolling + twisting + released; }
+  // The imbalance relative to the boundary work (0 where no work was done).
+  double residual() const { return boundary_work != 0 ? (boundary_work - accounted()) / boundary_work : 0; }
 };
 
 class Simulation {
@@ -64,6 +83,10 @@ class Simulation {
   // Wall-clock seconds spent in each part of step(), for the profile line.
   double seconds_neighbours = 0, seconds_law = 0, seconds_walls_integration = 0;
   std::size_t contact_steps = 0;
+  // Energy: the walls' work and the damping's, accumulated each step; the
+  // contacts' dissipation lives in their states (pairs dropped from the list
+  // leave theirs in `retired_`).
+  double boundary_work = 0, damping_work = 0;
 
   double volume() const { return (high.x - low.x) * (high.y - low.y) * (high.z - low.z); }
   // Mean stress on the two walls normal to `axis`, compression positive [Pa].
@@ -98,16 +121,18 @@ class Simulation {
   }
 
   // One time step: neighbour list if needed, contact and wall loads, integration, walls.
-  void step() {
+  // `measure_energy`: also take the elastic energies held at this step (energy()).
+  void step(bool measure_energy = false) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     if (needs_rebuild()) rebuild();
     const auto t1 = clock::now();
     for (Sphere& s : spheres) s.force = s.torque = V{};
-    contact_loads();
+    contact_loads(measure_energy);
     const auto t2 = clock::now();
-    wall_loads();
+    wall_loads(measure_energy);
     integrate();
+    if (measure_energy) measured_.kinetic = kinetic_energy();
     move_walls();
     const auto t3 = clock::now();
     seconds_neighbours += std::chrono::duration<double>(t1 - t0).count();
@@ -118,6 +143,22 @@ class Simulation {
     time += dt;
   }
   std::size_t steps_taken() const { return steps_; }
+
+  // The budget at the last step(true), less what it was when
+  // start_energy_budget() was called (just after a step(true)).
+  EnergyBudget energy() const {
+    EnergyBudget b;
+    b.boundary_work = measured_.boundary_work - start_.boundary_work;
+    b.elastic = measured_.elastic - start_.elastic;
+    b.kinetic = measured_.kinetic - start_.kinetic;
+    b.damping = measured_.damping - start_.damping;
+    b.sliding = measured_.sliding - start_.sliding;
+    b.rolling = measured_.rolling - start_.rolling;
+    b.twisting = measured_.twisting - start_.twisting;
+    b.released = measured_.released - start_.released;
+    return b;
+  }
+  void start_energy_budget() { start_ = measured_; }
   void reset_profile() {
     seconds_neighbours = seconds_law = seconds_walls_integration = 0;
     contact_steps = steps_ = 0;
@@ -205,8 +246,17 @@ class Simulation {
             }
           }
     }
-    for (const auto& [pair_key, k] : old)  // an intact bond holds its pair in the list
-      if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondKind::none) next.push_back(pairs[k]);
+    for (const auto& [pair_key, k] : old) {  // an intact bond holds its pair in the list
+      if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondKind::none) {
+        next.push_back(pairs[k]);
+      } else {  // the pair leaves the list: its dissipation stays in the budget (its springs are unloaded)
+        const Law::State& st = pairs[k].state;
+        retired_.sliding += st.sliding_dissipation;
+        retired_.rolling += st.rolling_dissipation;
+        retired_.twisting += st.twisting_dissipation;
+        retired_.released += st.released_energy;
+      }
+    }
     std::sort(next.begin(), next.end(), [](const Pair& a, const Pair& b) { return key(a.i, a.j) < key(b.i, b.j); });
     pairs = std::move(next);
     reference_.resize(spheres.size());
@@ -215,10 +265,11 @@ class Simulation {
 
   static std::uint64_t key(std::uint32_t i, std::uint32_t j) { return (std::uint64_t(i) << 32) | j; }
 
-  void contact_loads() {
+  void contact_loads(bool measure_energy) {
     loads_.resize(pairs.size());
     events_.assign(pairs.size(), 0);
     event_data_.resize(pairs.size());
+    if (measure_energy) elastic_.assign(pairs.size(), 0);
     const long n = long(pairs.size());
 #pragma omp parallel for schedule(static)
     for (long c = 0; c < n; ++c) {
@@ -229,10 +280,15 @@ class Simulation {
       const auto r = bonded ? law_.step(p.state, bonds[std::size_t(p.bond)], k) : law_.step(p.state, k);
       p.state = r.state;
       loads_[std::size_t(c)] = bondlaw::sphere_loads(r.loads, k);
+      if (measure_energy)
+        elastic_[std::size_t(c)] =
+            law_.elastic_energy(p.state, bonded ? &bonds[std::size_t(p.bond)] : nullptr, k.overlap, a.radius, b.radius)
+                .total();
       if (r.event.occurred()) {
         events_[std::size_t(c)] = 1;
         const auto& d = r.event.diagnostics;
-        event_data_[std::size_t(c)] = {time, 0, r.event.mode, r.event.kind, r.event.fn, d.fs2, d.fr2, d.ft2};
+        event_data_[std::size_t(c)] = {time, 0, r.event.mode, r.event.kind, r.event.fn, d.fs2, d.fr2, d.ft2,
+                                       r.event.released_energy};
       }
     }
     for (std::size_t c = 0; c < pairs.size(); ++c) {  // in contact order: independent of threads
@@ -248,13 +304,34 @@ class Simulation {
         breakages.push_back(e);
       }
     }
+    if (measure_energy) {  // in contact order, as the loads
+      EnergyBudget& m = measured_;
+      m.elastic = 0;
+      m.sliding = retired_.sliding;
+      m.rolling = retired_.rolling;
+      m.twisting = retired_.twisting;
+      m.released = retired_.released;
+      for (std::size_t c = 0; c < pairs.size(); ++c) {
+        const Law::State& st = pairs[c].state;
+        m.elastic += elastic_[c];
+        m.sliding += st.sliding_dissipation;
+        m.rolling += st.rolling_dissipation;
+        m.twisting += st.twisting_dissipation;
+        m.released += st.released_energy;
+      }
+    }
   }
 
   // Frictionless walls: a normal spring Kn = 2 Ep r per sphere-wall contact.
-  void wall_loads() {
+  // The walls' work on the spheres: the trapezoid of each wall's force on
+  // its displacement since the last step (the low wall pushes towards +axis,
+  // the high wall towards -axis); the springs' energy 0.5 Kn under^2.
+  void wall_loads(bool measure_energy) {
+    const V force_low_before = wall_force_low, force_high_before = wall_force_high;
     wall_force_low = wall_force_high = V{};
     wall_contacts_low = wall_contacts_high = V{};
     const double Ep = law_.particle()->youngs_modulus;
+    double elastic = 0;
     for (Sphere& s : spheres) {
       const double k = bondlaw::particle_normal_stiffness(Ep, s.radius);
       for (int axis = 0; axis < 3; ++axis) {
@@ -264,24 +341,55 @@ class Simulation {
         double f = 0;
         if (under > 0) f += k * under, add(wall_force_low, axis, k * under), add(wall_contacts_low, axis, 1);
         if (over > 0) f -= k * over, add(wall_force_high, axis, k * over), add(wall_contacts_high, axis, 1);
+        if (measure_energy) elastic += 0.5 * k * (std::max(under, 0.0) * std::max(under, 0.0) + std::max(over, 0.0) * std::max(over, 0.0));
         add(s.force, axis, f);
       }
+    }
+    if (walls_seen_) {
+      boundary_work += bondlaw::dot(force_low_before + wall_force_low, low - low_before_) * 0.5 -
+                       bondlaw::dot(force_high_before + wall_force_high, high - high_before_) * 0.5;
+    }
+    walls_seen_ = true;
+    low_before_ = low;
+    high_before_ = high;
+    if (measure_energy) {
+      measured_.elastic += elastic;
+      measured_.boundary_work = boundary_work;
     }
   }
 
   static void add(V& v, int axis, double value) { (axis == 0 ? v.x : axis == 1 ? v.y : v.z) += value; }
 
-  // Leapfrog with Cundall's local damping: F - damping |F| sign(v), per component.
+  // Leapfrog with Cundall's local damping: F - damping |F| sign(v), per
+  // component. The damping's work: its force on the step's mean velocity
+  // (v_old + v_new)/2, the velocity leapfrog's kinetic energy change pairs
+  // with: 0.5 m (v_new^2 - v_old^2) = (F + F_damping) (v_old + v_new)/2 dt.
   void integrate() {
-    const auto damped = [this](double f, double v) { return f - damping * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0); };
+    const auto damping_force = [this](double f, double v) { return -damping * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0); };
+    double work = 0;
+    const auto advance = [&](double& v, double f, double mass) {
+      const double fd = damping_force(f, v);
+      const double v_new = v + (f + fd) / mass * dt;
+      work -= fd * 0.5 * (v + v_new) * dt;
+      v = v_new;
+    };
     for (Sphere& s : spheres) {
-      const V a{damped(s.force.x, s.v.x) / s.mass, damped(s.force.y, s.v.y) / s.mass, damped(s.force.z, s.v.z) / s.mass};
-      const V alpha{damped(s.torque.x, s.w.x) / s.inertia, damped(s.torque.y, s.w.y) / s.inertia,
-                    damped(s.torque.z, s.w.z) / s.inertia};
-      s.v += a * dt;
-      s.w += alpha * dt;
+      advance(s.v.x, s.force.x, s.mass);
+      advance(s.v.y, s.force.y, s.mass);
+      advance(s.v.z, s.force.z, s.mass);
+      advance(s.w.x, s.torque.x, s.inertia);
+      advance(s.w.y, s.torque.y, s.inertia);
+      advance(s.w.z, s.torque.z, s.inertia);
       s.x += s.v * dt;
     }
+    damping_work += work;
+    measured_.damping = damping_work;
+  }
+
+  double kinetic_energy() const {
+    double e = 0;
+    for (const Sphere& s : spheres) e += 0.5 * (s.mass * squared_norm(s.v) + s.inertia * squared_norm(s.w));
+    return e;
   }
 
   void move_walls() {
@@ -290,6 +398,10 @@ class Simulation {
   }
 
   std::size_t steps_ = 0;
+  EnergyBudget measured_, start_, retired_;
+  std::vector<double> elastic_;
+  bool walls_seen_ = false;
+  V low_before_{}, high_before_{};
   std::vector<V> reference_;
   std::vector<bondlaw::SphereLoads<double>> loads_;
   std::vector<char> events_;

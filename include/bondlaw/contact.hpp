@@ -49,7 +49,7 @@ class ContactLaw {
 
   // What the one contact-step reads (step.hpp): by value, for the batched pass.
   BONDLAW_HOST_DEVICE detail::StepParameters<T, ContactShrink> step_parameters() const noexcept {
-    return {particle_.values(), &fit_, post_failure_->crushed_fn, shrink_};
+    return {particle_.values(), &fit_, post_failure_.values(), shrink_};
   }
 
   // Once per bond: all constants from geometry (sphere radii, bond diameter Db,
@@ -74,6 +74,7 @@ class ContactLaw {
     s.reference_overlap = overlap_at_formation;
     if constexpr (F.modification2) {
       s.slip = T(0);
+      s.slip_displacement = {};
       s.initial_contact_radius = T(0);
     }
     if (bond.kind == BondKind::serial) {  // the gap carried no unbonded load
@@ -140,7 +141,7 @@ class ContactLaw {
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Event advance(State& state, const Bond* bond, const ContactKinematics<T>& k,
                                                   ContactLoads<T>& loads) const noexcept {
     const detail::StepParameterReferences<T, ContactShrink> parameters{particle_.values(), &fit_,
-                                                                      post_failure_->crushed_fn, shrink_};
+                                                                      post_failure_.values(), shrink_};
     return detail::contact_step<Mode, detail::Evaluation::branching>(parameters, state, bond, k, loads);
   }
 
@@ -157,7 +158,10 @@ class ContactLaw {
   BONDLAW_HOST_DEVICE ContactStiffness<T> stiffness(const State& s, const Bond* bond, T R1, T R2) const noexcept {
     T Rc0 = T(0);
     if constexpr (F.modification2)
-      Rc0 = s.initial_contact_radius > T(0) ? shrink_(s.initial_contact_radius, unbonded_radius(R1, R2), s.slip) : T(0);
+      if (s.initial_contact_radius > T(0)) {  // as the step wears it (post_failure.hpp)
+        const T Rc_min = unbonded_radius(R1, R2);
+        Rc0 = std::max(Rc_min, shrink_(s.initial_contact_radius, Rc_min, s.slip));
+      }
     ContactStiffness<T> k = particle_stiffness(harmonic_mean_radius(R1, R2), Rc0);
     if constexpr (F.bonds) {
       if (bond != nullptr && s.bond != BondKind::none) {

@@ -88,8 +88,10 @@ BONDLAW_HOST_DEVICE ContactEnergy<T> elastic_energy(const typename ParticleParam
   T un0 = T(0), Rc_now = T(0);
   if constexpr (F.bonds) un0 = s.bond == BondKind::none ? s.reference_overlap : T(0);
   if constexpr (F.modification2)
-    Rc_now = s.initial_contact_radius > T(0) ? shrink(s.initial_contact_radius, contact_radius(p.contact_size_factor, R), s.slip)
-                                              : T(0);
+    if (s.initial_contact_radius > T(0)) {  // as the step wears it (post_failure.hpp)
+      const T Rc_min = contact_radius(p.contact_size_factor, R);
+      Rc_now = std::max(Rc_min, shrink(s.initial_contact_radius, Rc_min, s.slip));
+    }
   const ContactStiffness<T> kp =
       particle_stiffness(p, R, Rc_now > T(0) ? Rc_now : contact_radius(p.contact_size_factor, R));
   const T Fn_p = std::max(T(0), kp.normal * (overlap - un0));

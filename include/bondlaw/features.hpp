@@ -15,6 +15,7 @@ struct Features {
   bool modification1 = true;  // Eq. 14 un0 rule after a serial bond breaks (Section 2.5.1)
   bool modification2 = true;  // contact radius from Rb down to beta_c R after breakage (Section 2.5.2)
   bool diagnostics = true;    // fs^2, fr^2, ft^2 and the loads in breakage events
+  bool energy = false;        // energy accounting: dissipated work of slider, roller, twister; released at breakage
 
   // Modifications 1 and 2 and serial bonds need bonds; Modification 1 needs serial bonds.
   constexpr bool consistent() const noexcept {
@@ -24,6 +25,9 @@ struct Features {
 
 // The paper's full model (the default everywhere).
 inline constexpr Features full_model{};
+
+// The full model with its energy budget kept contact by contact (energy.hpp).
+inline constexpr Features full_model_with_energy{.energy = true};
 
 // No cement: Table 1 only, with rolling and twisting resistance.
 inline constexpr Features unbonded_only{.rolling = true, .twisting = true, .bonds = false, .serial = false,

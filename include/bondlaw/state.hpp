@@ -50,9 +50,18 @@ inline const char* to_string(BondKind kind) noexcept {
   /* Intact bond: the overlap at formation, where the bond springs carry no load. */                           \
   /* Otherwise: un0 of Eq. 14 for the unbonded normal spring [m]. */                                           \
   FIELD(reference_overlap, T, F.bonds, bond, at_events)                                                       \
-  FIELD(slip, T, F.modification2, unbonded, each_step)                  /* S since breakage (Mod. 2) [m] */    \
+  /* Modification 2: S, the tangential displacement measure since breakage (the largest |slip_displacement| */ \
+  /* reached, or the path length: SlipMeasure) [m]; the displacement itself, turned with the frame [m]. */       \
+  FIELD(slip, T, F.modification2, unbonded, each_step)                                                        \
+  FIELD(slip_displacement, Vec3<T>, F.modification2, unbonded, each_step)                                    \
   FIELD(initial_contact_radius, T, F.modification2, unbonded, at_events)  /* Rb at breakage, 0: none [m] */  \
-  FIELD(bond, BondKind, F.bonds, bond, at_events)                       /* the intact bond, if any */
+  FIELD(bond, BondKind, F.bonds, bond, at_events)                       /* the intact bond, if any */        \
+  /* Energy accounting: work dissipated by the slider, the roller (and Modification 2's wear of Rc), the */   \
+  /* twister, cumulative [J]; elastic energy released by this contact's bond breaking [J]. */                  \
+  FIELD(sliding_dissipation, T, F.energy, unbonded, each_step)                                               \
+  FIELD(rolling_dissipation, T, F.energy, unbonded, each_step)                                               \
+  FIELD(twisting_dissipation, T, F.energy, unbonded, each_step)                                              \
+  FIELD(released_energy, T, F.energy && F.bonds, bond, at_events)
 
 // The springs a state field belongs to, and when a step changes it.
 enum class StatePart { unbonded, bond };
@@ -109,6 +118,9 @@ struct BreakageEvent {
   BondKind kind = BondKind::none;          // the bond that broke
   T fn{};                                  // dimensionless normal force at breakage
   [[no_unique_address]] Maybe<F.diagnostics, BreakageDiagnostics<T>, 1> diagnostics{};
+  // Energy accounting: the elastic energy the breakage took from the contact's springs [J]
+  // (bond springs, and the changes of the hand-over; negative where a rule creates energy).
+  [[no_unique_address]] Maybe<F.energy, T, 2> released_energy{};
 
   BONDLAW_HOST_DEVICE constexpr bool occurred() const noexcept { return mode != FailureMode::intact; }
 };

@@ -20,6 +20,7 @@
 
 #include "bond.hpp"
 #include "config.hpp"
+#include "energy.hpp"
 #include "failure.hpp"
 #include "features.hpp"
 #include "frame_turn.hpp"
@@ -41,6 +42,11 @@ enum class StepMode { whole_contact, bond_only, unbonded_contact };
 
 namespace detail {
 
+template <class V>
+inline constexpr bool is_vec3 = false;
+template <class T>
+inline constexpr bool is_vec3<Vec3<T>> = true;
+
 // The parameters one step reads. By value for a loop over contacts (it keeps
 // them in registers: loads through a reference could alias its stores); by
 // reference for the scalar step (a copy into a temporary, read back field by
@@ -49,21 +55,29 @@ template <class T, class Shrink>
 struct StepParameters {
   typename ParticleParameters<T>::Values particle;
   const FailureFit<T>* fit;
-  T crushed_fn;   // Eq. 14's limit (PostFailureParameters)
-  Shrink shrink;  // Modification 2's wear of the contact radius
+  typename PostFailureParameters<T>::Values post;  // Section 2.5's rules
+  Shrink shrink;                                    // Modification 2's wear of the contact radius
 };
 template <class T, class Shrink>
 struct StepParameterReferences {
   const typename ParticleParameters<T>::Values& particle;
   const FailureFit<T>* fit;
-  const T& crushed_fn;
+  const typename PostFailureParameters<T>::Values& post;
   const Shrink& shrink;
 };
 
-template <class V>
-inline constexpr bool is_vec3 = false;
-template <class T>
-inline constexpr bool is_vec3<Vec3<T>> = true;
+// Energy accounting: the work a spring's peak dissipated this step, from the
+// turned spring before (`before`), after (`after`) and its elastic trial
+// (`trial`): the trapezoidal work of the load on the step's increment less
+// the change of 0.5 load^2/K, which is (before + after).(trial - after)/(2K)
+// (0 where the peak did not act).
+template <class V, class T>
+BONDLAW_HOST_DEVICE BONDLAW_INLINE T dissipated(const V& before, const V& after, const V& trial, T stiffness) noexcept {
+  T work;
+  if constexpr (is_vec3<V>) work = dot(before + after, trial - after);
+  else work = (before + after) * (trial - after);
+  return stiffness > T(0) ? work / (T(2) * stiffness) : T(0);
+}
 
 // dst = value: a Vec3 component by component (frame_turn.hpp).
 template <class V>
@@ -108,6 +122,27 @@ BONDLAW_HOST_DEVICE BONDLAW_COLD BreakageEvent<T, F> breakage_event(
     out.ft2 = d.ft2;
   }
   return e;
+}
+
+// Energy accounting at breakage: the elastic energy the breakage took from
+// the contact's springs, the bond's before less what the hand-over left
+// (`whole`: the unbonded springs' change counts too; the energy fields of
+// the state carry on through the hand-over).
+template <class T, Features F, class Parameters>
+BONDLAW_HOST_DEVICE BONDLAW_COLD void record_released_energy(BreakageEvent<T, F>& event, ContactState<T, F>& s,
+                                                             const ContactState<T, F>& before,
+                                                             const BondConstants<T, F>* bond, const Parameters& law,
+                                                             const ContactKinematics<T>& k, bool whole) noexcept {
+  if constexpr (F.energy && F.bonds) {
+    const ContactEnergy<T> e0 = elastic_energy(law.particle, law.shrink, before, bond, k.overlap, k.radius1, k.radius2);
+    const ContactEnergy<T> e1 = elastic_energy(law.particle, law.shrink, s, bond, k.overlap, k.radius1, k.radius2);
+    const T released = whole ? e0.total() - e1.total() : e0.bond.total() - e1.bond.total();
+    event.released_energy = released;
+    s.sliding_dissipation = before.sliding_dissipation;
+    s.rolling_dissipation = before.rolling_dissipation;
+    s.twisting_dissipation = before.twisting_dissipation;
+    s.released_energy = before.released_energy + released;
+  }
 }
 
 // One step of one contact. `state` is advanced where it lies (nothing else
@@ -229,9 +264,12 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto contact_step(const Parameters& law, Cont
             check_failure(*law.fit, bond->strength, Fn, squared_norm(Fs), squared_norm(Mr), Mt * Mt);
         if (!f.intact()) {
           event = breakage_event(*law.fit, *bond, BondKind::serial, f, Fn, s);
+          [[maybe_unused]] const ContactState<T, F> before = s;
           const SerialBondHistory<T> history{s.reference_overlap, Fs, Mr, Mt};
-          hand_over_serial_bond(s, loads_out, history, *bond, p, law.crushed_fn, f.fn, Fn, n, k.overlap,
+          hand_over_serial_bond(s, loads_out, history, *bond, p, law.post, f.fn, Fn, n, k.overlap,
                                 contact_radius(p.contact_size_factor, R), Kn_p);
+          if constexpr (F.energy)  // the whole contact was the series springs: all of it is this step's
+            record_released_energy(event, s, before, bond, law, k, true);
           return event;
         }
       }
@@ -253,29 +291,61 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto contact_step(const Parameters& law, Cont
     const T Fn_p = particle_normal_force(Kn_p, k.overlap, un0);
     const T Ks_p = particle_tangential_stiffness(Kn_p, p.stiffness_ratio);
     [[maybe_unused]] T Rc = contact_radius(p.contact_size_factor, R);
+    // The stored moments, before this step's increment (Modification 2 may scale them).
+    [[maybe_unused]] Vec3<T> rolling_before{};
+    [[maybe_unused]] T twisting_before = T(0), stiffness_ratio = T(1);
+    if constexpr (F.rolling) rolling_before = s.rolling_moment;
+    if constexpr (F.twisting) twisting_before = s.twisting_moment;
     if constexpr (F.modification2 && (F.rolling || F.twisting)) {  // Rc matters to the roller and twister only
-      T slip = s.slip;
-      Rc = worn_contact_radius<E>(slip, s.initial_contact_radius, Rc, shear_rate, n, k.dt, law.shrink);
-      commit(s.slip, slip);
+      if (!branching || s.initial_contact_radius > T(0)) {          // Modification 2: wears from Rb down
+        T slip = s.slip;
+        Vec3<T> slip_displacement = s.slip_displacement;
+        const Wear<T> wear = worn_contact_radius<E>(
+            slip, slip_displacement, advance(s.slip_displacement, shear_rate, k.dt),
+            norm(tangential_increment(shear_rate, n, k.dt)), s.initial_contact_radius, Rc, law.post.slip_measure,
+            law.shrink);
+        commit(s.slip, slip);
+        commit(s.slip_displacement, slip_displacement);
+        Rc = wear.contact_radius;
+        if (law.post.shrinking_moments == ShrinkingMoments::scale_with_stiffness) stiffness_ratio = wear.stiffness_ratio;
+        rolling_before = rolling_before * stiffness_ratio;  // the elastic rotation kept: M = K theta
+        twisting_before = twisting_before * stiffness_ratio;
+      }
     }
+    [[maybe_unused]] const T Kr_p = particle_rolling_stiffness(Kn_p, Rc);
     Vec3<T> shear_turned, rolling_turned{};
     if constexpr (turn_four) {
-      const VectorQuad<T> q = advance_quad(turn(), s.shear_force, s.rolling_moment, s.bond_shear_force,
-                                           s.bond_rolling_moment, shear_rate, rolling_rate, Ks_p * k.dt,
-                                           particle_rolling_stiffness(Kn_p, Rc) * k.dt, bond->shear_stiffness * k.dt,
-                                           bond->rolling_stiffness * k.dt);
+      const VectorQuad<T> q = advance_quad(turn(), s.shear_force, rolling_before, s.bond_shear_force,
+                                           s.bond_rolling_moment, shear_rate, rolling_rate, Ks_p * k.dt, Kr_p * k.dt,
+                                           bond->shear_stiffness * k.dt, bond->rolling_stiffness * k.dt);
       shear_turned = q.v[0];
       rolling_turned = q.v[1];
       bond_turned = {q.v[2], q.v[3]};
     } else {
       shear_turned = advance(s.shear_force, shear_rate, Ks_p * k.dt);
-      if constexpr (F.rolling)
-        rolling_turned = advance(s.rolling_moment, rolling_rate, particle_rolling_stiffness(Kn_p, Rc) * k.dt);
+      if constexpr (F.rolling) rolling_turned = advance(rolling_before, rolling_rate, Kr_p * k.dt);
     }
-    T twisting_before = T(0);
-    if constexpr (F.twisting) twisting_before = s.twisting_moment;
     const UnbondedSpringLoads<T> u = unbonded_spring_loads<E, F.rolling, F.twisting>(
         p, Fn_p, Ks_p, Rc, shear_turned, rolling_turned, twisting_before, twist_increment);
+    if constexpr (F.energy) {  // what the slider, roller and twister dissipate, and what wear took
+      const Vec3<T> shear_old = shear_turned - tangential_increment(shear_rate, n, Ks_p * k.dt);
+      commit(s.sliding_dissipation, s.sliding_dissipation + dissipated(shear_old, u.shear_force, shear_turned, Ks_p));
+      // Wear: 0.5 M^2/K before less 0.5 (r M)^2/(r K) = 0.5 |M|^2 r (1 - r)/K now, for each moment.
+      const T worn = T(0.5) * (T(1) - stiffness_ratio) / stiffness_ratio;
+      if constexpr (F.rolling) {
+        const Vec3<T> rolling_old = rolling_turned - tangential_increment(rolling_rate, n, Kr_p * k.dt);
+        commit(s.rolling_dissipation,
+               s.rolling_dissipation + dissipated(rolling_old, u.rolling_moment, rolling_turned, Kr_p) +
+                   (Kr_p > T(0) ? worn * squared_norm(rolling_before) / Kr_p : T(0)));
+      }
+      if constexpr (F.twisting) {
+        const T Kt_p = particle_twisting_stiffness(Ks_p, Rc);
+        commit(s.twisting_dissipation,
+               s.twisting_dissipation +
+                   dissipated(twisting_before, u.twisting_moment, twisting_before + twist_increment * Kt_p, Kt_p) +
+                   (Kt_p > T(0) ? worn * twisting_before * twisting_before / Kt_p : T(0)));
+      }
+    }
     commit(s.shear_force, u.shear_force);
     if constexpr (F.rolling) commit(s.rolling_moment, u.rolling_moment);
     if constexpr (F.twisting) commit(s.twisting_moment, u.twisting_moment);
@@ -304,7 +374,10 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto contact_step(const Parameters& law, Cont
           Mt += b.twisting_moment;
         } else {  // breakage removes the bond loads at once; the physical contact goes on
           event = breakage_event(*law.fit, *bond, BondKind::parallel, f, b.normal_force, s);
+          [[maybe_unused]] const ContactState<T, F> before = s;
           hand_over_parallel_bond(s, *bond, contact_radius(p.contact_size_factor, R));
+          if constexpr (F.energy)  // bond_only: the unbonded springs are the host's
+            record_released_energy(event, s, before, bond, law, k, with_unbonded);
         }
       } else {
         // Eq. 13's fast bound alone: what it cannot prove intact goes to the exact check (the caller's).

@@ -88,7 +88,7 @@ long long integer(Error *error, const std::string &where, const std::string &wha
 constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '2'};
 constexpr int restart_settings = 7;  // Ep, xi, mu, beta_c, f_c, crushed_fn, flush
 
-const char *const events_header = "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force";
+const char *const events_header = "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force released_energy";
 
 }  // namespace
 
@@ -580,7 +580,7 @@ void BondBondlaw::load_bonds() {
   sphere1_.resize(count);
   sphere2_.resize(count);
   gap_.assign(count, 0.0);
-  const bondlaw::ContactView<double> view = bonds_.view();
+  const bondlaw::ContactView<double, features> view = bonds_.view();
   for (int n = 0; n < nbondlist; ++n) {
     const auto e = std::size_t(n);
     const int type = bondlist[n][2], i1 = bondlist[n][0], i2 = bondlist[n][1];
@@ -642,7 +642,7 @@ void BondBondlaw::store_records() {
   int **bondlist = neighbor->bondlist;
   if (std::size_t(neighbor->nbondlist) != bond_count_ || !bond_list_current())
     fail_one(error, "bond_style bondlaw: the bond list changed before the bonds' state was stored");
-  const bondlaw::ContactView<double> view = bonds_.view();
+  const bondlaw::ContactView<double, features> view = bonds_.view();
   static_assert(offsetof(Record, state) == 0);  // the state leads the record; the constants stay as they are
   for (std::size_t e = 0; e < bond_count_; ++e) {
     if (slot1_[e] < 0) continue;
@@ -723,13 +723,13 @@ void BondBondlaw::report_breakage(int n, const Law::Event &event, const Law::Sta
   if (force->newton_bond || i2 < atom->nlocal || a == i1) {
     const auto &d = event.diagnostics;
     pending_.push_back({double(update->ntimestep), double(atom->tag[a]), double(atom->tag[b]), double(event.mode),
-                        double(event.kind), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force});
+                        double(event.kind), event.fn, d.fs2, d.fr2, d.ft2, d.normal_force, event.released_energy});
   }
 }
 
 // Setup: the loads of the present state (dt = 0), no breakage; the history moves with the steps.
 void BondBondlaw::compute_setup() {
-  const bondlaw::ContactView<double> view = bonds_.view();
+  const bondlaw::ContactView<double, features> view = bonds_.view();
   for (int n = 0; n < neighbor->nbondlist; ++n) {
     const int type = neighbor->bondlist[n][2];
     if (type <= 0) continue;
@@ -749,7 +749,7 @@ void BondBondlaw::compute_setup() {
 void BondBondlaw::check_time_step() {
   if (update->dt == checked_time_step_) return;  // each time step once
   checked_time_step_ = update->dt;
-  const bondlaw::ContactView<double> view = bonds_.view();
+  const bondlaw::ContactView<double, features> view = bonds_.view();
   const double *radius = atom->radius, *rmass = atom->rmass;
   double local[2] = {std::numeric_limits<double>::infinity(), 0};  // critical step, bond id pair of it
   for (int n = 0; n < neighbor->nbondlist; ++n) {
@@ -820,7 +820,7 @@ void BondBondlaw::step_block(int start, int count, double dt) {
         V{v[3 * b], v[3 * b + 1], v[3 * b + 2]}, V{omega[3 * b], omega[3 * b + 1], omega[3 * b + 2]}, radius[b], dt);
     kinematics_out.set(std::size_t(j), k);
   }
-  const bondlaw::ContactView<double> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
+  const bondlaw::ContactView<double, features> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
   // Broken and switched-off bonds carry no bond loads here and are never flagged.
   bondlaw::step_batch_bonds(step_law_, contacts, kinematics, loads, batch_flags_,
                             [&](std::size_t j, const Law::Event &event) {
@@ -948,10 +948,10 @@ void BondBondlaw::write_events(const std::vector<Event> &events) {
   bool ok = true;
   if (events.empty()) ok = std::fprintf(events_, "%s\n", events_header) > 0;
   for (const Event &e : events)
-    ok = ok && std::fprintf(events_, "%.0f %.0f %.0f %s %s %.17g %.17g %.17g %.17g %.17g\n", e.step, e.tag1, e.tag2,
-                            bondlaw::to_string(bondlaw::FailureMode(int(e.mode))),
-                            bondlaw::to_string(bondlaw::BondKind(int(e.kind))), e.fn, e.fs2, e.fr2,
-                            e.ft2, e.normal_force) > 0;
+    ok = ok && std::fprintf(events_, "%.0f %.0f %.0f %s %s %.17g %.17g %.17g %.17g %.17g %.17g\n", e.step, e.tag1,
+                            e.tag2, bondlaw::to_string(bondlaw::FailureMode(int(e.mode))),
+                            bondlaw::to_string(bondlaw::BondKind(int(e.kind))), e.fn, e.fs2, e.fr2, e.ft2,
+                            e.normal_force, e.released_energy) > 0;
   ok = ok && std::fflush(events_) == 0 && !std::ferror(events_);
   if (!ok)
     fail_one(error, "bond_style bondlaw: cannot write events file " + events_file_ + ": " + std::strerror(errno));

@@ -35,7 +35,9 @@ namespace LAMMPS_NS {
 
 class BondBondlaw : public Bond {
  public:
-  using Law = bondlaw::ContactLaw<double>;
+  // The full model with its energy budget: the events file reports the energy each breakage released.
+  static constexpr bondlaw::Features features = bondlaw::full_model_with_energy;
+  using Law = bondlaw::ContactLaw<double, features>;
 
   explicit BondBondlaw(LAMMPS *lmp);
   ~BondBondlaw() override;
@@ -57,8 +59,8 @@ class BondBondlaw : public Bond {
 
   // One bond's history as stored in the per-atom records, one slot per bond of the atom.
   struct Record {
-    bondlaw::ContactState<double> state;
-    bondlaw::BondConstants<double> bond;
+    bondlaw::ContactState<double, features> state;
+    bondlaw::BondConstants<double, features> bond;
     double gap;     // Hb at formation [m]
     double formed;  // 0 until the bond's constants are built
   };
@@ -102,7 +104,7 @@ class BondBondlaw : public Bond {
     }
   };
   struct Event {
-    double step, tag1, tag2, mode, kind, fn, fs2, fr2, ft2, normal_force;
+    double step, tag1, tag2, mode, kind, fn, fs2, fr2, ft2, normal_force, released_energy;
   };
   static constexpr int event_doubles = int(sizeof(Event) / sizeof(double));
 
@@ -166,7 +168,7 @@ class BondBondlaw : public Bond {
   // The bond-list copy, entry n for bondlist[n]; valid while the bond list is
   // the one of the build it was loaded after: our own count of builds
   // (before_neighbor_build) with LAMMPS's, which it resets at each setup.
-  bondlaw::ContactArrays<double> bonds_;  // room for more than bond_count_
+  bondlaw::ContactArrays<double, features> bonds_;  // room for more than bond_count_
   std::size_t bond_count_ = 0;
   struct BuildKey {
     bigint ours = 0, ncalls = -1, lastcall = -1;

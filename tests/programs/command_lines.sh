@@ -60,6 +60,9 @@ expect 2 "--strain = nan is not a finite number" -- "$triaxial" --strain nan
 expect 2 "--contents = nan is not a finite number" -- "$triaxial" --contents 1,nan
 expect 2 "--contents: -1 is out of range" -- "$triaxial" --contents -1
 expect 2 "--shear-steps = 1e12 is out of range" -- "$triaxial" --shear-steps 1e12
+expect 2 "--time-step-fraction = 0 is out of range; valid range: \(0, 1\]" -- "$triaxial" --time-step-fraction 0
+expect 2 "--time-step-fraction = 1.5 is out of range" -- "$triaxial" --time-step-fraction 1.5
+expect 2 "--chi-c-signs = 'minus' is not one of printed\|negative" -- "$triaxial" --chi-c-signs minus
 expect 2 "--radius expects a number, got 'abc'" -- "$properties" --radius abc
 # --shear-steps below 5 used to divide by zero (SIGFPE) in the progress report.
 for n in 1 3; do

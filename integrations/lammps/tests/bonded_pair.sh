@@ -1,7 +1,8 @@
 #!/bin/bash
 # A bonded pair pulled, pushed, sheared, rolled and twisted to breakage in
 # LAMMPS (bond_style bondlaw) must break at the same step as
-# examples/bonded_pair, with mode, fn, fs2, fr2, ft2 equal to 1e-10 relative.
+# examples/bonded_pair, with mode, fn, fs2, fr2, ft2 and the released energy
+# equal to 1e-10 relative.
 #   bonded_pair.sh LMP_BONDLAW BONDED_PAIR DECK WORKDIR
 set -euo pipefail
 lmp=$1 pair=$2 deck=$3 work=$4
@@ -42,19 +43,31 @@ for case in "${cases[@]}"; do
       -var events "$tag.events" -var steps $((step + 2)) -var v2z "$v2z" -var shear_rate "$shear" \
       -var roll_rate "$roll" -var twist_rate "$twist" -var held_force "$held"
     event=$(sed -n 2p "$tag.events")
-    if ! result=$(awk -v ref="$line" -v step="$step" -v ev="$event" 'BEGIN {
+    # The released energy too, except where bonded_pair's whole contact and the style differ by design: a
+    # parallel bond's unbonded springs are pair granular's in LAMMPS, and on rolling and twisting paths the
+    # hand-over changes their energy (Rc from beta_c R to Rb).
+    compare_released=1
+    if [ "$bond" = parallel ] && [[ "$path" == *rolling* || "$path" == *twisting* ]]; then compare_released=0; fi
+    # A serial bond crushed in compression (fn > 0.9) hands over with un0 = 0 (Eq. 14): the normal force
+    # jumps up, so the energy "released" is negative (created); every other breakage releases energy.
+    crushed=0
+    if [ "$bond" = serial ] && [ "$path" = compression ]; then crushed=1; fi
+    if ! result=$(awk -v ref="$line" -v step="$step" -v ev="$event" -v released=$compare_released \
+        -v crushed=$crushed 'BEGIN {
         n = split(ev, e, " "); split(ref, r, "[ =]")
-        # r: broken mode <m> at <x> fn <v> fs2 <v> fr2 <v> ft2 <v>
-        bad = (n < 10 || e[1] != step || e[4] != r[3])
-        names[6] = "fn"; names[7] = "fs2"; names[8] = "fr2"; names[9] = "ft2"
+        # r: broken mode <m> at <x> fn <v> fs2 <v> fr2 <v> ft2 <v> released <v>; e: the events file (column 11 released)
+        bad = (n < 11 || e[1] != step || e[4] != r[3])
         worst = 0
-        for (c = 6; c <= 9; c++) {
-          want = r[2 * (c - 6) + 7] + 0; got = e[c] + 0
+        for (c = 6; c <= 10; c++) {
+          if (c == 10 && !released) continue
+          want = r[2 * (c - 6) + 7] + 0; got = (c == 10 ? e[11] : e[c]) + 0
           err = (want == 0) ? (got < 0 ? -got : got) : ((got - want) / want); if (err < 0) err = -err
           if (err > worst) worst = err
           if (err > 1e-10) bad = 1
         }
-        printf "step %s/%s mode %s/%s worst relative difference %.2e", e[1], step, e[4], r[3], worst
+        if (released && !(crushed ? r[15] < 0 : r[15] > 0)) bad = 1
+        printf "step %s/%s mode %s/%s worst relative difference %.2e (fn, fs2, fr2, ft2%s)", e[1], step, e[4], r[3],
+               worst, released ? ", released energy " r[15] " J" : ""
         exit bad }'); then
       echo "FAIL $tag: $result"
       failures=$((failures + 1))

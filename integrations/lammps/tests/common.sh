@@ -53,7 +53,8 @@ same_stress() {
 }
 
 # same_events REF OTHER TOLERANCE: the same breakages (step, atoms, mode,
-# type) in the same order, fn, fs2, fr2, ft2 within TOLERANCE; each once.
+# type) in the same order, fn, fs2, fr2, ft2 within TOLERANCE, the released
+# energy within TOLERANCE relative; each once.
 same_events() {
   local ref=$1 other=$2 tolerance=$3
   if [ "$(wc -l <"$ref")" != "$(wc -l <"$other")" ]; then
@@ -61,13 +62,16 @@ same_events() {
     return 1
   fi
   paste -d' ' "$ref" "$other" | awk -v tol="$tolerance" -v name="$other" '
-    NR == 1 { next }
-    { if ($1 != $11 || $2 != $12 || $3 != $13 || $4 != $14 || $5 != $15) bad = 1
-      for (c = 6; c <= 9; c++) { d = $c - $(c + 10); if (d < 0) d = -d; if (d > worst) worst = d } }
+    NR == 1 { if (NF != 22) bad = 1; next }
+    { h = NF / 2
+      if ($1 != $(1 + h) || $2 != $(2 + h) || $3 != $(3 + h) || $4 != $(4 + h) || $5 != $(5 + h)) bad = 1
+      for (c = 6; c <= 9; c++) { d = $c - $(c + h); if (d < 0) d = -d; if (d > worst) worst = d }
+      d = $11 - $(11 + h); s = $11; if (d < 0) d = -d; if (s < 0) s = -s
+      if (d > tol * s) released_bad = 1 }
     END {
-      printf "%s: %d events, same steps, atoms and modes: %s; fn, fs2, fr2, ft2 within %.2e (allowed %s)\n",
-             name, NR - 1, bad ? "NO" : "yes", worst, tol
-      exit bad || NR < 4 || worst > tol }'
+      printf "%s: %d events, same steps, atoms and modes: %s; fn, fs2, fr2, ft2 within %.2e (allowed %s); released energies %s\n",
+             name, NR - 1, bad ? "NO" : "yes", worst, tol, released_bad ? "DIFFER" : "agree"
+      exit bad || released_bad || NR < 4 || worst > tol }'
 }
 
 # same_bond_states REF OTHER TOLERANCE: two dumps of compute bondlaw/local

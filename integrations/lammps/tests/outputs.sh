@@ -3,7 +3,9 @@
 # - single(): compute bond/local dist engpot force gives the bond's length,
 #   elastic energy and force. Pulled in tension (no contact), the force is
 #   the force on sphere 2 (fix print) and the energy 0.5 |F| (r - r0) by
-#   hand, both within 1e-9; thermo's ebond is the same energy.
+#   hand, both within 1e-9; thermo's ebond is the same energy. Pulled on to
+#   breakage, the events file's released energy is that spring's energy at
+#   the breaking force.
 # - compute bondlaw/local: each intact bond's kind, mode and Eq. 13 terms.
 #   Sheared (fn fixed), fs2 grows as the square of the imposed displacement
 #   (ratio within 1e-9), stays below 1 until the step that breaks the bond,
@@ -45,6 +47,19 @@ for step in 1000 2000; do
 done
 check awk 'NR == 10 { printf "tension states: kind %d mode %d fn %.6g energy %.6g\n", $3, $4, $5, $10
                       exit !($1 == 1 && $2 == 2 && $3 == 1 && $4 == 0 && $5 > 0 && $5 < 0.0469) }' tension/states.2000.txt
+
+# On to breakage: the events file's released energy is the bond spring's at
+# the breaking force, 0.5 F^2/Kn = engpot(1000) (F/F(1000))^2 (the normal
+# spring alone, linear).
+check lmp tension_break 1 pair.in "${pair[@]}" -var events tension_break/events.txt -var steps 3200 -var v2z 0.02 \
+  -var shear_rate 0
+check awk -v row="$(awk 'NR == 10' tension/pair_local.1000.txt)" -v event="$(sed -n 2p tension_break/events.txt)" 'BEGIN {
+  split(row, v, " "); split(event, e, " ")
+  hand = v[2] * (e[10] / v[3]) ^ 2; err = (e[11] - hand) / hand; if (err < 0) err = -err
+  printf "tension: breakage at step %d (%s), released %.6g J, by hand %.6g J (%.1e)\n", e[1], e[4], e[11], hand, err
+  exit !(e[4] == "tension" && err < 1e-9) }'
+check test "$(head -1 tension_break/events.txt)" = \
+  "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force released_energy"
 
 # Shear at a fixed fn: breakage near step 2000.
 check lmp shear 1 pair.in "${pair[@]}" -var events shear/events.txt -var steps 2100 -var v2z 0 -var shear_rate 0.075

@@ -49,8 +49,9 @@ for pair in one:two one:two_newton_off one_reneighbor:two_reneighbor; do
       printf "%s: stress history, %d rows, worst difference %.2e of the peak %.4g Pa\n", name, NR - 1, worst / peak, peak
       exit bad || NR < 10 || worst > 1e-6 * peak }'; then status=1; fi
   if ! paste -d' ' "$one/events.txt" "$other/events.txt" | awk -v name="$other" 'NR > 1 {
-      if ($1 != $11 || $2 != $12 || $3 != $13 || $4 != $14 || $5 != $15) bad = 1
-      for (c = 6; c <= 9; c++) { d = $c - $(c + 10); if (d < 0) d = -d; if (d > worst) worst = d }
+      h = NF / 2
+      if ($1 != $(1 + h) || $2 != $(2 + h) || $3 != $(3 + h) || $4 != $(4 + h) || $5 != $(5 + h)) bad = 1
+      for (c = 6; c <= 9; c++) { d = $c - $(c + h); if (d < 0) d = -d; if (d > worst) worst = d }
     } END {
       printf "%s: %d breakages, same steps, atoms and modes: %s; worst difference of fn, fs2, fr2, ft2 %.2e\n",
              name, NR - 1, bad ? "NO" : "yes", worst
