@@ -111,3 +111,130 @@ TEST_CASE_TEMPLATE("SoA storage: separate zeroed columns, staggered along the pa
     CHECK(std::adjacent_find(lines.begin(), lines.end()) == lines.end());
   }
 }
+
+namespace {
+
+// A state and bond constants whose every number says which contact and field it is.
+template <class T, bondlaw::Features F>
+struct Distinct {
+  template <class V>
+  static void fill(V& v, std::size_t contact, int& field) {
+    const T base = T(contact) + T(field++) / T(64);
+    if constexpr (std::is_same_v<V, T>) {
+      v = base;
+    } else if constexpr (std::is_same_v<V, bondlaw::Vec3<T>>) {
+      v = {base, base + T(1) / T(256), base + T(2) / T(256)};
+    } else if constexpr (std::is_same_v<V, bondlaw::BondKind>) {
+      v = bondlaw::BondKind(1 + contact % 2);
+    } else if constexpr (std::is_same_v<V, bool>) {
+      v = contact % 3 != 0;
+    } else {  // BondStrength
+      v = {base, base + T(0.25), base + T(0.5), base + T(0.75)};
+    }
+  }
+  static bondlaw::ContactState<T, F> state(std::size_t contact) {
+    bondlaw::ContactState<T, F> s{};
+    int field = 0;
+    bondlaw::for_each_state_field([&](const char*, auto& v) { fill(v, contact, field); }, s);
+    return s;
+  }
+  static bondlaw::BondConstants<T, F> bond(std::size_t contact) {
+    bondlaw::BondConstants<T, F> b{};
+    int field = 0;
+    bondlaw::for_each_bond_field([&](const char*, auto& v) { fill(v, contact, field); }, b);
+    return b;
+  }
+};
+
+template <class T, bondlaw::Features F>
+bool holds(const bondlaw::ContactArrays<T, F>& a, std::size_t i, std::size_t contact) {
+  bool same = a.state(i) == Distinct<T, F>::state(contact);
+  if constexpr (F.bonds) same = same && a.bond(i) == Distinct<T, F>::bond(contact);
+  return same;
+}
+
+template <class T, bondlaw::Features F>
+void check_storage_operations() {
+  using Arrays = bondlaw::ContactArrays<T, F>;
+  using D = Distinct<T, F>;
+  const auto fill = [](Arrays& a, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if constexpr (F.bonds) a.push_back(D::state(i), D::bond(i));
+      else a.push_back(D::state(i));
+    }
+  };
+  // push_back grows (several reallocations) and keeps every contact.
+  Arrays a;
+  fill(a, 1000);
+  REQUIRE(a.size() == 1000);
+  CHECK(a.capacity() >= 1000);
+  for (std::size_t i = 0; i < 1000; ++i) REQUIRE(holds(a, i, i));
+  // resize keeps the first contacts, the new ones are fresh (zero) contacts.
+  a.resize(2500);
+  for (std::size_t i = 0; i < 1000; i += 7) CHECK(holds(a, i, i));
+  for (std::size_t i = 1000; i < 2500; i += 13) CHECK(a.state(i) == bondlaw::ContactState<T, F>{});
+  a.resize(600);
+  a.resize(700);  // shrunk then grown within the capacity: 600..699 zero again
+  CHECK(holds(a, 599, 599));
+  CHECK(a.state(650) == bondlaw::ContactState<T, F>{});
+  a.resize(600);
+  // erase_swap: the last moves into the hole.
+  a.erase_swap(10);
+  CHECK(a.size() == 599);
+  CHECK(holds(a, 10, 599));
+  CHECK(holds(a, 11, 11));
+  // erase keeping the order.
+  a.erase(20, 30);
+  CHECK(a.size() == 589);
+  CHECK(holds(a, 19, 19));
+  CHECK(holds(a, 20, 30));
+  CHECK(holds(a, 588, 598));
+  a.erase(0);
+  CHECK(holds(a, 0, 1));
+  CHECK_THROWS_AS(a.erase(5, 4), std::out_of_range);
+  CHECK_THROWS_AS(a.erase(a.size()), std::out_of_range);
+  CHECK_THROWS_AS(a.erase_swap(a.size()), std::out_of_range);
+  // permute: contact i becomes the one at order[i].
+  Arrays p;
+  fill(p, 300);
+  std::vector<std::size_t> order(300);
+  for (std::size_t i = 0; i < 300; ++i) order[i] = (i * 7 + 3) % 300;  // 7 and 300 coprime: a permutation
+  p.permute(order);
+  for (std::size_t i = 0; i < 300; ++i) REQUIRE(holds(p, i, order[i]));
+  p.swap_contacts(0, 299);
+  CHECK(holds(p, 0, order[299]));
+  CHECK(holds(p, 299, order[0]));
+  order[5] = order[6];
+  CHECK_THROWS_WITH_AS(p.permute(order), doctest::Contains("repeated"), std::invalid_argument);
+  order.pop_back();
+  CHECK_THROWS_WITH_AS(p.permute(order), doctest::Contains("299 entries"), std::invalid_argument);
+  // The view after all this still steps: its columns are the storage's.
+  const auto v = p.view();
+  CHECK(v.size == 300);
+  CHECK(v.state(42) == p.state(42));
+  p.clear();
+  CHECK(p.size() == 0);
+  CHECK(p.capacity() >= 300);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("SoA storage follows a neighbour list: grow, append, erase, permute", T, float, double) {
+  check_storage_operations<T, bondlaw::full_model>();
+  check_storage_operations<T, bondlaw::full_model_with_energy>();
+  check_storage_operations<T, bondlaw::unbonded_only>();
+  check_storage_operations<T, bondlaw::minimal_bonded>();
+}
+
+TEST_CASE_TEMPLATE("kinematics storage: one dt per batch, taken from the first contact and checked", T, float,
+                   double) {
+  bondlaw::KinematicsArrays<T> k(3);
+  bondlaw::ContactKinematics<T> c{};
+  c.dt = T(1e-7);
+  k.set(0, c);
+  CHECK(k.dt == T(1e-7));
+  CHECK(k.view().dt == T(1e-7));
+  k.set(1, c);
+  c.dt = T(2e-7);
+  CHECK_THROWS_WITH_AS(k.set(2, c), doctest::Contains("one time step per batch"), std::invalid_argument);
+}

@@ -20,6 +20,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -356,6 +358,19 @@ class StaggeredColumns {
   StaggeredColumns(const std::vector<std::size_t>& sizes, int first_line) { place(sizes, first_line); }
   T* column(std::size_t c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
   const T* column(std::size_t c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  std::size_t columns() const noexcept { return offset_.size(); }
+  // Calls f(column) for each allocated column (elements of T), in order.
+  template <class Each>
+  void for_each(Each&& f) {
+    for (std::size_t c = 0; c < offset_.size(); ++c)
+      if (offset_[c] != none) f(storage_.data() + offset_[c]);
+  }
+  // Calls f(this column, the other's column) for each allocated column of two placements of one table.
+  template <class Each>
+  void for_each_with(StaggeredColumns& other, Each&& f) {
+    for (std::size_t c = 0; c < offset_.size(); ++c)
+      if (offset_[c] != none) f(storage_.data() + offset_[c], other.storage_.data() + other.offset_[c]);
+  }
 
  private:
   static constexpr std::size_t none = ~std::size_t(0);
@@ -507,25 +522,99 @@ constexpr int column_count() {
 }
 
 // Owning SoA storage of states and bond constants (only enabled components
-// are allocated). resize() starts over: every column zero.
+// are allocated), with the operations a host needs when its neighbour list
+// is rebuilt: growth that keeps the states (new contacts are zero: fresh
+// unbonded states, empty bond constants), append, erase (swap with the last,
+// or keeping the order), a permutation. Each works column by column on the
+// placed buffers, so it follows the field tables without naming a field.
 template <class T, Features F = full_model>
 class ContactArrays {
  public:
+  using State = ContactState<T, F>;
+  using Bond = BondConstants<T, F>;
+
   explicit ContactArrays(std::size_t count = 0) { resize(count); }
   std::size_t size() const noexcept { return size_; }
+  std::size_t capacity() const noexcept { return capacity_; }
 
+  // Contacts [0, min(size, count)) keep their states and constants; those
+  // added are zero. The storage is reallocated only when count > capacity.
   void resize(std::size_t count) {
+    if (count > capacity_) reallocate(count);
+    if (count > size_) clear_range(size_, count);
     size_ = count;
-    ContactView<T, F> v;
-    detail::JoinedColumns joined{v.states, v.bonds};
-    constexpr int state_fields = detail::field_count<StateColumns<T, F>>();
-    columns_ = detail::place_columns<T>(
-        joined, count,
-        [](int f) {
-          return f < state_fields ? detail::state_field_kept<T, F>(f)
-                                  : F.bonds && detail::bond_field_kept<T, F>(f - state_fields);
-        },
-        detail::contact_first_line);
+  }
+  void reserve(std::size_t count) {
+    if (count > capacity_) reallocate(count);
+  }
+  // Zero contacts, the storage kept.
+  void clear() noexcept { size_ = 0; }
+
+  // Appends one contact (amortized constant time); returns its index.
+  std::size_t push_back(const State& s) {
+    grow_for_one();
+    clear_range(size_, size_ + 1);
+    set_state(size_, s);
+    return size_++;
+  }
+  std::size_t push_back(const State& s, const Bond& b)
+    requires(F.bonds)
+  {
+    const std::size_t i = push_back(s);
+    set_bond(i, b);
+    return i;
+  }
+
+  // Removes contact i by moving the last one into its place (O(1); the order changes).
+  void erase_swap(std::size_t i) {
+    check_index("ContactArrays::erase_swap", i);
+    const std::size_t last = size_ - 1;
+    columns_.numbers.for_each([&](T* c) { c[i] = c[last]; });
+    columns_.bytes.for_each([&](std::uint8_t* c) { c[i] = c[last]; });
+    --size_;
+  }
+  // Removes contacts [first, last), the others keeping their order (O(size)).
+  void erase(std::size_t first, std::size_t last) {
+    if (first > last || last > size_)
+      throw std::out_of_range("ContactArrays::erase: range [" + std::to_string(first) + ", " + std::to_string(last) +
+                              ") is not within [0, " + std::to_string(size_) + ")");
+    const std::size_t n = last - first;
+    columns_.numbers.for_each([&](T* c) { std::copy(c + last, c + size_, c + first); });
+    columns_.bytes.for_each([&](std::uint8_t* c) { std::copy(c + last, c + size_, c + first); });
+    size_ -= n;
+  }
+  void erase(std::size_t i) {
+    check_index("ContactArrays::erase", i);
+    erase(i, i + 1);
+  }
+  void swap_contacts(std::size_t i, std::size_t j) {
+    check_index("ContactArrays::swap_contacts", i);
+    check_index("ContactArrays::swap_contacts", j);
+    columns_.numbers.for_each([&](T* c) { std::swap(c[i], c[j]); });
+    columns_.bytes.for_each([&](std::uint8_t* c) { std::swap(c[i], c[j]); });
+  }
+  // Contact i becomes the one that was at order[i]: `order` must be a
+  // permutation of [0, size) (e.g. the host's sort of its pairs); checked.
+  void permute(const std::vector<std::size_t>& order) {
+    if (order.size() != size_)
+      throw std::invalid_argument("ContactArrays::permute: order has " + std::to_string(order.size()) +
+                                  " entries, the storage " + std::to_string(size_) + " contacts");
+    std::vector<bool> seen(size_, false);
+    for (const std::size_t k : order) {
+      if (k >= size_ || seen[k])
+        throw std::invalid_argument("ContactArrays::permute: order is not a permutation of [0, " +
+                                    std::to_string(size_) + "): entry " + std::to_string(k) +
+                                    (k >= size_ ? " out of range" : " repeated"));
+      seen[k] = true;
+    }
+    std::vector<T> numbers(size_);
+    std::vector<std::uint8_t> bytes(size_);
+    const auto gather = [&](auto* c, auto& scratch) {
+      for (std::size_t i = 0; i < size_; ++i) scratch[i] = c[order[i]];
+      std::copy(scratch.begin(), scratch.end(), c);
+    };
+    columns_.numbers.for_each([&](T* c) { gather(c, numbers); });
+    columns_.bytes.for_each([&](std::uint8_t* c) { gather(c, bytes); });
   }
 
   ContactView<T, F> view() noexcept {
@@ -536,28 +625,77 @@ class ContactArrays {
     return v;
   }
 
-  ContactState<T, F> state(std::size_t i) noexcept { return view().state(i); }
-  void set_state(std::size_t i, const ContactState<T, F>& s) noexcept { view().set_state(i, s); }
-  BondConstants<T, F> bond(std::size_t i) noexcept
+  State state(std::size_t i) const noexcept { return const_cast<ContactArrays&>(*this).view().state(i); }
+  void set_state(std::size_t i, const State& s) noexcept { view().set_state(i, s); }
+  Bond bond(std::size_t i) const noexcept
     requires(F.bonds)
   {
-    return view().bond(i);
+    return const_cast<ContactArrays&>(*this).view().bond(i);  // reads only
   }
-  void set_bond(std::size_t i, const BondConstants<T, F>& b) noexcept
+  void set_bond(std::size_t i, const Bond& b) noexcept
     requires(F.bonds)
   {
     view().set_bond(i, b);
   }
 
+  // The placed buffers, column by column (checkpoint.hpp).
+  template <class Each>
+  void for_each_column_buffer(Each&& numbers, auto&& bytes) const {
+    auto& placed = const_cast<detail::PlacedColumns<T>&>(columns_);
+    placed.numbers.for_each([&](T* c) { numbers(static_cast<const T*>(c)); });
+    placed.bytes.for_each([&](std::uint8_t* c) { bytes(static_cast<const std::uint8_t*>(c)); });
+  }
+  template <class Each>
+  void for_each_column_buffer(Each&& numbers, auto&& bytes) {
+    columns_.numbers.for_each(numbers);
+    columns_.bytes.for_each(bytes);
+  }
+
  private:
-  std::size_t size_ = 0;
-  detail::PlacedColumns<T> columns_;  // the states' columns, then the bonds', in one buffer
+  std::size_t size_ = 0, capacity_ = 0;
+  detail::PlacedColumns<T> columns_;  // the states' columns, then the bonds', in one buffer, capacity_ long
+
+  detail::PlacedColumns<T> place(std::size_t count) const {
+    ContactView<T, F> v;
+    detail::JoinedColumns joined{v.states, v.bonds};
+    constexpr int state_fields = detail::field_count<StateColumns<T, F>>();
+    return detail::place_columns<T>(
+        joined, count,
+        [](int f) {
+          return f < state_fields ? detail::state_field_kept<T, F>(f)
+                                  : F.bonds && detail::bond_field_kept<T, F>(f - state_fields);
+        },
+        detail::contact_first_line);
+  }
+  void reallocate(std::size_t count) {
+    detail::PlacedColumns<T> bigger = place(count);
+    bigger.numbers.for_each_with(columns_.numbers, [&](T* to, T* from) {
+      if (capacity_) std::copy(from, from + size_, to);
+    });
+    bigger.bytes.for_each_with(columns_.bytes, [&](std::uint8_t* to, std::uint8_t* from) {
+      if (capacity_) std::copy(from, from + size_, to);
+    });
+    columns_ = std::move(bigger);
+    capacity_ = count;
+  }
+  void grow_for_one() {
+    if (size_ == capacity_) reallocate(capacity_ < 8 ? 16 : capacity_ * 2);
+  }
+  void clear_range(std::size_t first, std::size_t last) noexcept {
+    columns_.numbers.for_each([&](T* c) { std::fill(c + first, c + last, T(0)); });
+    columns_.bytes.for_each([&](std::uint8_t* c) { std::fill(c + first, c + last, std::uint8_t(0)); });
+  }
+  void check_index(const char* where, std::size_t i) const {
+    if (i >= size_)
+      throw std::out_of_range(std::string(where) + ": contact " + std::to_string(i) + " is not within [0, " +
+                              std::to_string(size_) + ")");
+  }
 };
 
 template <class T>
 class KinematicsArrays {
  public:
-  T dt{};  // one for the batch: set it once (set() leaves it alone)
+  T dt{};  // one for the batch: the first set() takes it from its kinematics, later ones must agree
 
   explicit KinematicsArrays(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
@@ -576,7 +714,14 @@ class KinematicsArrays {
   }
 
   ContactKinematics<T> get(std::size_t i) const noexcept { return view().get(i); }
-  void set(std::size_t i, const ContactKinematics<T>& k) noexcept {
+  // Throws std::invalid_argument when k.dt differs from the batch's dt (the
+  // batched pass steps every contact with one dt).
+  void set(std::size_t i, const ContactKinematics<T>& k) {
+    if (dt == T(0)) dt = k.dt;
+    if (!(k.dt == dt))
+      throw std::invalid_argument("KinematicsArrays::set: contact " + std::to_string(i) + " has dt = " +
+                                  std::to_string(double(k.dt)) + " s, the batch dt = " + std::to_string(double(dt)) +
+                                  " s: one time step per batch");
     KinematicsColumns<T> c;
     detail::bind_columns(c, data_);
     c.set(i, k);

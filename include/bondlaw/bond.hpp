@@ -53,6 +53,8 @@ struct BondConstants {
   [[no_unique_address]] Maybe<(enabled), type, int(detail::BondField::name)> name = initial;
   BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_MEMBER)
 #undef BONDLAW_MEMBER
+
+  friend constexpr bool operator==(const BondConstants&, const BondConstants&) = default;  // field by field
 };
 
 // Calls visit("name", b.name...) for each constant the features keep, in table order.

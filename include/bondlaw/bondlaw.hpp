@@ -20,12 +20,14 @@
 //   kinematics of one contact                 kinematics.hpp
 //   critical time step                        timestep.hpp
 //   many contacts at once (SoA)               batch.hpp
+//   checkpoints: layout tag, save and load    checkpoint.hpp
 //   Eigen and raw-array adapters              eigen.hpp (not included here: include it where needed)
 // Units are SI; normal forces are positive in compression.
 #pragma once
 
 #include "batch.hpp"
 #include "bond.hpp"
+#include "checkpoint.hpp"
 #include "contact.hpp"
 #include "config.hpp"
 #include "distribution.hpp"

@@ -173,6 +173,7 @@ struct BondStrength {
   T Rnt{};               // Eq. 9b [N]
   T inv_normal_range{};  // 1 / (Rnc + Rnt)
   T inv_moment_range{};  // 1 / ((Rnc + Rnt) Db/2)
+  friend constexpr bool operator==(const BondStrength&, const BondStrength&) = default;
 };
 
 // Eqs. 9-10 for a bond of diameter Db with ratios m, n.

@@ -85,7 +85,7 @@ long long integer(Error *error, const std::string &where, const std::string &wha
 }
 
 // The restart file's mark of the bond style's section and of its record layout.
-constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '2'};
+constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '3'};
 constexpr int restart_settings = 7;  // Ep, xi, mu, beta_c, f_c, crushed_fn, flush
 
 const char *const events_header = "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force released_energy";
@@ -985,15 +985,24 @@ void BondBondlaw::read_restart(FILE *fp) {
   }
 }
 
-// Rank 0 writes; the layout: the mark, the record size, the settings, then
-// the geometry and events file names (length, characters).
+// The bond records' layout, named field by field (checkpoint.hpp's tag of
+// the library's state and constants, then the style's two columns).
+static std::string record_layout_tag() {
+  return bondlaw::layout_tag<double, BondBondlaw::features>() + "; record gap:s formed:s";
+}
+
+// Rank 0 writes; the layout: the mark, the records' layout tag, the
+// settings, then the geometry and events file names (each string: length,
+// characters).
 void BondBondlaw::write_restart_settings(FILE *fp) {
   const double row[restart_settings] = {particle_.youngs_modulus,      particle_.stiffness_ratio, particle_.friction,
                                         particle_.contact_size_factor, particle_.crushing_factor, crushed_fn_,
                                         double(flush_every_)};
-  const int layout = record_doubles;
+  const std::string layout = record_layout_tag();
+  const int layout_length = int(layout.size());
   bool ok = std::fwrite(restart_magic, 1, sizeof restart_magic, fp) == sizeof restart_magic &&
-            std::fwrite(&layout, sizeof layout, 1, fp) == 1 &&
+            std::fwrite(&layout_length, sizeof layout_length, 1, fp) == 1 &&
+            std::fwrite(layout.data(), 1, layout.size(), fp) == layout.size() &&
             std::fwrite(row, sizeof(double), restart_settings, fp) == std::size_t(restart_settings);
   for (const std::string *name : {&geometry_file_, &events_file_}) {
     const int length = int(name->size());
@@ -1005,18 +1014,20 @@ void BondBondlaw::write_restart_settings(FILE *fp) {
 
 void BondBondlaw::read_restart_settings(FILE *fp) {
   char magic[sizeof restart_magic] = {};
-  int layout = 0;
   double row[restart_settings] = {};
   if (comm->me == 0) {
     if (std::fread(magic, 1, sizeof magic, fp) != sizeof magic || std::memcmp(magic, restart_magic, sizeof magic) != 0)
       fail_one(error, "bond_style bondlaw: the restart file was written by another version of the bond style");
-    if (std::fread(&layout, sizeof layout, 1, fp) != 1 ||
+    int layout_length = 0;
+    if (std::fread(&layout_length, sizeof layout_length, 1, fp) != 1 || layout_length < 0 || layout_length > 1 << 16)
+      fail_one(error, "bond_style bondlaw: truncated restart file");
+    std::string layout(std::size_t(layout_length), '\0');
+    if (std::fread(layout.data(), 1, layout.size(), fp) != layout.size() ||
         std::fread(row, sizeof(double), restart_settings, fp) != std::size_t(restart_settings))
       fail_one(error, "bond_style bondlaw: truncated restart file");
-    if (layout != record_doubles)
-      fail_one(error, "bond_style bondlaw: the restart file's bond records have " + std::to_string(layout) +
-                          " values, this build's " + std::to_string(record_doubles) +
-                          " (another number type or feature set)");
+    if (layout != record_layout_tag())
+      fail_one(error, "bond_style bondlaw: the restart file's bond records have another layout (number type, feature "
+                      "set or version)\n  file:  " + layout + "\n  build: " + record_layout_tag());
   }
   MPI_Bcast(row, restart_settings, MPI_DOUBLE, 0, world);
   particle_ = {row[0], row[1], row[2], row[3], row[4]};

@@ -13,8 +13,9 @@
 # Each against the uninterrupted run on the rank count of its first half:
 # every event once (steps, atoms, modes; fn ... ft2 within 1e-6), the stress
 # within 1e-6 and every intact bond's state at step 4000 within 1e-6 (forces
-# are summed in another order on 2 ranks; measured ~1e-8). write_data refuses the bonds' state and names the way
-# out; write_data nofix writes the file.
+# are summed in another order on 2 ranks; measured ~1e-8). A restart file of
+# another record layout is refused. write_data refuses the bonds' state and
+# names the way out; write_data nofix writes the file.
 #   restart.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -uo pipefail
 lmp_bondlaw=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
@@ -52,6 +53,14 @@ with_runs "$deck" write_restart.in $'run 2000\nwrite_restart ${out}/restart.2000
 check lmp two_to_one 2 write_restart.in "${exact[@]}" -var bond_settings "$settings"
 check lmp two_to_one 1 "$deck" "${exact[@]}" -var steps 2000 -var continue_from 2000 -var dump_every 2000
 compare two_to_one reference_2 1000 2000 2050 3000 4000
+
+# A restart file whose bond records have another layout (here: its layout tag
+# edited to another number type) is refused, naming both layouts.
+mkdir -p other_layout && sed 's/scalar double 8/scalar dooble 8/' two_to_one/restart.2000 >other_layout/restart.2000
+lmp other_layout 1 "$deck" "${exact[@]}" -var steps 10 -var continue_from 2000 -var restart_dir other_layout &&
+  { echo "FAIL: a restart file of another layout was read"; failures=$((failures + 1)); }
+check expect_error other_layout "bond records have another layout"
+check grep -q "file:  bondlaw-contacts 1; scalar dooble" other_layout/log.lammps other_layout/screen.txt
 
 # The bond style issued again, naming the events file of the longer run.
 mkdir -p reissued && cp reference_1/events.txt reissued/events.txt

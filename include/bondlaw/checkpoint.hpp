@@ -1,0 +1,264 @@
+// Checkpoints of contact storage. The state's layout depends on the number
+// type and the feature set, so every checkpoint starts with a layout tag
+// derived from the field tables (state.hpp, bond.hpp): the number type, the
+// byte order, the features and each kept field with its kind. A checkpoint
+// whose tag differs from this build's is refused with both tags in the
+// message, never misread.
+//
+//   save_contacts(out, contacts, CheckpointFormat::binary);   // or ::text
+//   load_contacts(in, contacts);                              // the format is in the file
+//
+// Binary: the tag line, a count line, then the columns of ContactArrays as
+// they lie in memory (the native byte order is in the tag). Text: the tag
+// line, a count line, then one line per contact, the fields in table order
+// at full precision (max_digits10: every number read back bit for bit).
+// Every write is checked: a full disk is an exception, never a short file.
+#pragma once
+
+#include <bit>
+#include <charconv>
+#include <cstdint>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "batch.hpp"
+#include "bond.hpp"
+#include "features.hpp"
+#include "state.hpp"
+
+namespace bondlaw {
+
+enum class CheckpointFormat { binary, text };
+
+namespace detail {
+
+template <class T>
+constexpr const char* scalar_name() {
+  if constexpr (std::is_same_v<T, float>) return "float";
+  else if constexpr (std::is_same_v<T, double>) return "double";
+  else return "long double";
+}
+
+// The kind of one field's value: how many numbers of T, or one byte.
+template <class T, class V>
+std::string field_kind() {
+  if constexpr (std::is_same_v<V, T>) return "s";
+  else if constexpr (std::is_same_v<V, Vec3<T>>) return "v3";
+  else if constexpr (std::is_same_v<V, BondStrength<T>>) return "s4";
+  else if constexpr (std::is_same_v<V, BondKind>) return "kind";
+  else if constexpr (std::is_same_v<V, bool>) return "bool";
+  else static_assert(sizeof(V) == 0, "a field of a kind the checkpoint does not know");
+}
+
+template <class T, class Visit>
+void for_each_number(Visit&& visit, T& v) { visit(v); }
+template <class T, class Visit>
+void for_each_number(Visit&& visit, Vec3<T>& v) { visit(v.x), visit(v.y), visit(v.z); }
+template <class T, class Visit>
+void for_each_number(Visit&& visit, BondStrength<T>& v) {
+  visit(v.Rnc), visit(v.Rnt), visit(v.inv_normal_range), visit(v.inv_moment_range);
+}
+
+inline void check_written(std::ostream& out, const char* what) {
+  if (!out) throw std::runtime_error(std::string("checkpoint: writing ") + what + " failed (disk full?)");
+}
+
+[[noreturn]] inline void malformed(std::size_t line, const std::string& what) {
+  throw std::invalid_argument("checkpoint line " + std::to_string(line) + ": " + what);
+}
+
+}  // namespace detail
+
+// Which features are on, by name ("rolling twisting bonds ..."; "none").
+inline std::string feature_names(Features f) {
+  std::string s;
+  const auto add = [&](bool on, const char* name) {
+    if (on) s += (s.empty() ? "" : " ") + std::string(name);
+  };
+  add(f.rolling, "rolling");
+  add(f.twisting, "twisting");
+  add(f.bonds, "bonds");
+  add(f.serial, "serial");
+  add(f.modification1, "modification1");
+  add(f.modification2, "modification2");
+  add(f.diagnostics, "diagnostics");
+  add(f.energy, "energy");
+  return s.empty() ? "none" : s;
+}
+
+// One line that names the layout of ContactArrays<T, F> (and of one
+// ContactState<T, F> and BondConstants<T, F>): equal tags, equal layouts.
+template <class T, Features F = full_model>
+std::string layout_tag() {
+  std::string tag = std::string("bondlaw-contacts 1; scalar ") + detail::scalar_name<T>() + " " +
+                    std::to_string(sizeof(T)) + (std::endian::native == std::endian::little ? " little" : " big") +
+                    "; features " + feature_names(F) + "; state";
+  ContactState<T, F> s{};
+  for_each_state_field(
+      [&](const char* name, auto& v) { tag += std::string(" ") + name + ":" + detail::field_kind<T, std::remove_cvref_t<decltype(v)>>(); },
+      s);
+  tag += "; bond";
+  if constexpr (F.bonds) {
+    BondConstants<T, F> b{};
+    for_each_bond_field(
+        [&](const char* name, auto& v) { tag += std::string(" ") + name + ":" + detail::field_kind<T, std::remove_cvref_t<decltype(v)>>(); },
+        b);
+  } else {
+    tag += " none";
+  }
+  return tag;
+}
+
+template <class T, Features F>
+void save_contacts(std::ostream& out, const ContactArrays<T, F>& contacts,
+                   CheckpointFormat format = CheckpointFormat::binary) {
+  const std::size_t n = contacts.size();
+  out << layout_tag<T, F>() << '\n'
+      << (format == CheckpointFormat::binary ? "binary " : "text ") << n << '\n';
+  detail::check_written(out, "the header");
+  if (format == CheckpointFormat::binary) {
+    contacts.for_each_column_buffer(
+        [&](const T* c) { out.write(reinterpret_cast<const char*>(c), std::streamsize(n * sizeof(T))); },
+        [&](const std::uint8_t* c) { out.write(reinterpret_cast<const char*>(c), std::streamsize(n)); });
+    detail::check_written(out, "the columns");
+  } else {
+    char buffer[64];
+    const auto number = [&](auto v) {
+      const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general,
+                                   std::numeric_limits<decltype(v)>::max_digits10);
+      out << ' ';
+      out.write(buffer, r.ptr - buffer);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      ContactState<T, F> s = contacts.state(i);
+      out << "contact";
+      for_each_state_field(
+          [&](const char*, auto& v) {
+            using V = std::remove_cvref_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
+            else detail::for_each_number<T>(number, v);
+          },
+          s);
+      if constexpr (F.bonds) {
+        BondConstants<T, F> b = contacts.bond(i);
+        out << " |";
+        for_each_bond_field(
+            [&](const char*, auto& v) {
+              using V = std::remove_cvref_t<decltype(v)>;
+              if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
+              else if constexpr (std::is_same_v<V, bool>) out << ' ' << (v ? 1 : 0);
+              else detail::for_each_number<T>(number, v);
+            },
+            b);
+      }
+      out << '\n';
+      if (!out) detail::check_written(out, "a contact");
+    }
+  }
+  out.flush();
+  detail::check_written(out, "the checkpoint");
+}
+
+// Replaces `contacts` by the checkpoint's. Throws std::invalid_argument on a
+// layout other than this build's (both tags in the message), a malformed or
+// truncated file, or bytes after the end.
+template <class T, Features F>
+void load_contacts(std::istream& in, ContactArrays<T, F>& contacts) {
+  std::string tag, header;
+  if (!std::getline(in, tag)) detail::malformed(1, "empty file, expected the layout tag");
+  const std::string expected = layout_tag<T, F>();
+  if (tag != expected)
+    throw std::invalid_argument("checkpoint: the layout differs from this build's (another number type, feature set "
+                                "or version)\n  file:  " + tag + "\n  build: " + expected);
+  if (!std::getline(in, header)) detail::malformed(2, "missing, expected 'binary N' or 'text N'");
+  const auto space = header.find(' ');
+  const std::string kind = header.substr(0, space);
+  std::size_t n = 0;
+  const char* first = header.data() + (space == std::string::npos ? header.size() : space + 1);
+  const char* last = header.data() + header.size();
+  const auto counted = std::from_chars(first, last, n);
+  if ((kind != "binary" && kind != "text") || space == std::string::npos || counted.ec != std::errc() ||
+      counted.ptr != last || first == last)
+    detail::malformed(2, "'" + header + "', expected 'binary N' or 'text N'");
+  ContactArrays<T, F> loaded(n);
+  if (kind == "binary") {
+    loaded.for_each_column_buffer(
+        [&](T* c) {
+          if (!in.read(reinterpret_cast<char*>(c), std::streamsize(n * sizeof(T))))
+            throw std::invalid_argument("checkpoint: truncated binary columns");
+        },
+        [&](std::uint8_t* c) {
+          if (!in.read(reinterpret_cast<char*>(c), std::streamsize(n)))
+            throw std::invalid_argument("checkpoint: truncated binary columns");
+        });
+    // The byte columns hold enums and bools: only their valid values.
+    for (std::size_t i = 0; i < n; ++i) {
+      const ContactState<T, F> s = loaded.state(i);
+      if constexpr (F.bonds)
+        if (std::uint8_t(s.bond) > 2) throw std::invalid_argument("checkpoint: contact " + std::to_string(i) + ": bond kind out of range");
+    }
+  } else {
+    std::string line;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t line_number = i + 3;
+      if (!std::getline(in, line)) detail::malformed(line_number, "missing, " + std::to_string(n) + " contacts expected");
+      const char* p = line.data();
+      const char* end = line.data() + line.size();
+      const auto word = [&]() -> std::string_view {
+        while (p < end && *p == ' ') ++p;
+        const char* start = p;
+        while (p < end && *p != ' ') ++p;
+        return {start, std::size_t(p - start)};
+      };
+      if (word() != "contact") detail::malformed(line_number, "expected 'contact'");
+      const auto number = [&](const char* name, auto& v) {
+        const std::string_view w = word();
+        const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+        if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size())
+          detail::malformed(line_number, std::string("field ") + name + ": expected a number, got '" + std::string(w) + "'");
+      };
+      const auto small = [&](const char* name, int limit) {
+        int v = -1;
+        number(name, v);
+        if (v < 0 || v > limit)
+          detail::malformed(line_number, std::string("field ") + name + " = " + std::to_string(v) + " is out of range [0, " +
+                                             std::to_string(limit) + "]");
+        return v;
+      };
+      ContactState<T, F> s{};
+      for_each_state_field(
+          [&](const char* name, auto& v) {
+            using V = std::remove_cvref_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
+            else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
+          },
+          s);
+      loaded.set_state(i, s);
+      if constexpr (F.bonds) {
+        if (word() != "|") detail::malformed(line_number, "expected '|' before the bond constants");
+        BondConstants<T, F> b{};
+        for_each_bond_field(
+            [&](const char* name, auto& v) {
+              using V = std::remove_cvref_t<decltype(v)>;
+              if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
+              else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
+              else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
+            },
+            b);
+        loaded.set_bond(i, b);
+      }
+      if (!word().empty()) detail::malformed(line_number, "more values than the layout has");
+    }
+  }
+  if (in.peek() != std::char_traits<char>::eof())
+    throw std::invalid_argument("checkpoint: bytes after the last of its " + std::to_string(n) + " contacts");
+  contacts = std::move(loaded);
+}
+
+}  // namespace bondlaw
