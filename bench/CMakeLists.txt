@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(bondlaw_bench bench_formulas.cpp bench_step.cpp)
+add_executable(bondlaw_bench bench_formulas.cpp bench_step.cpp bench_storage.cpp)
 target_link_libraries(bondlaw_bench PRIVATE bondlaw::bondlaw benchmark::benchmark benchmark::benchmark_main
                       bondlaw_project_flags)
 set(BONDLAW_BENCH_ARCH "native" CACHE STRING "-march for bondlaw_bench (native: this machine's vector units)")

@@ -208,6 +208,24 @@ void check_storage_operations() {
   CHECK_THROWS_WITH_AS(p.permute(order), doctest::Contains("repeated"), std::invalid_argument);
   order.pop_back();
   CHECK_THROWS_WITH_AS(p.permute(order), doctest::Contains("299 entries"), std::invalid_argument);
+  // gather: the storage after a rebuild in one pass (kept, dropped, fresh, reordered).
+  const std::size_t fresh = Arrays::fresh;
+  Arrays g;
+  fill(g, 100);
+  g.gather({42, fresh, 7, 99, fresh, 0});
+  CHECK(g.size() == 6);
+  CHECK(holds(g, 0, 42));
+  CHECK(g.state(1) == bondlaw::ContactState<T, F>{});
+  CHECK(holds(g, 2, 7));
+  CHECK(holds(g, 3, 99));
+  CHECK(holds(g, 5, 0));
+  CHECK_THROWS_WITH_AS(g.gather({1, 1}), doctest::Contains("repeated"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(g.gather({6}), doctest::Contains("not within [0, 6)"), std::invalid_argument);
+  CHECK(holds(g, 0, 42));  // a refused gather changes nothing
+  Arrays empty;
+  empty.gather({fresh, fresh});
+  CHECK(empty.size() == 2);
+  CHECK(empty.state(1) == bondlaw::ContactState<T, F>{});
   // The view after all this still steps: its columns are the storage's.
   const auto v = p.view();
   CHECK(v.size == 300);

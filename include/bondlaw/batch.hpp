@@ -365,11 +365,15 @@ class StaggeredColumns {
     for (std::size_t c = 0; c < offset_.size(); ++c)
       if (offset_[c] != none) f(storage_.data() + offset_[c]);
   }
-  // Calls f(this column, the other's column) for each allocated column of two placements of one table.
+  // Calls f(this column, the other's column) for each allocated column of
+  // two placements of one table (the other's: null where it has none).
   template <class Each>
   void for_each_with(StaggeredColumns& other, Each&& f) {
     for (std::size_t c = 0; c < offset_.size(); ++c)
-      if (offset_[c] != none) f(storage_.data() + offset_[c], other.storage_.data() + other.offset_[c]);
+      if (offset_[c] != none)
+        f(storage_.data() + offset_[c], c < other.offset_.size() && other.offset_[c] != none
+                                            ? other.storage_.data() + other.offset_[c]
+                                            : nullptr);
   }
 
  private:
@@ -593,28 +597,49 @@ class ContactArrays {
     columns_.numbers.for_each([&](T* c) { std::swap(c[i], c[j]); });
     columns_.bytes.for_each([&](std::uint8_t* c) { std::swap(c[i], c[j]); });
   }
+  // Marks a new contact in gather(): zero state and constants.
+  static constexpr std::size_t fresh = ~std::size_t(0);
+
+  // The storage after a neighbour-list rebuild, in one pass: contact i
+  // becomes the one that was at from[i], or a fresh contact where from[i] ==
+  // fresh; contacts not named are dropped. Each old index at most once
+  // (checked: a contact's history cannot be in two places).
+  void gather(const std::vector<std::size_t>& from) {
+    std::vector<bool> taken(size_, false);
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const std::size_t k = from[i];
+      if (k == fresh) continue;
+      if (k >= size_ || taken[k])
+        throw std::invalid_argument("ContactArrays::gather: entry " + std::to_string(i) + " names contact " +
+                                    std::to_string(k) +
+                                    (k >= size_ ? ", not within [0, " + std::to_string(size_) + ")"
+                                                : ", already named by an earlier entry (repeated)"));
+      taken[k] = true;
+    }
+    const std::size_t n = from.size();
+    if (n > capacity_) reallocate(n);
+    // Column by column through one scratch column (kept between calls: no
+    // allocation of the whole storage per rebuild).
+    const auto copy = [&](auto* column, auto& scratch) {
+      using V = std::remove_pointer_t<decltype(column)>;
+      scratch.resize(n);
+      for (std::size_t i = 0; i < n; ++i) scratch[i] = from[i] == fresh ? V(0) : column[from[i]];
+      std::copy(scratch.begin(), scratch.end(), column);
+    };
+    columns_.numbers.for_each([&](T* c) { copy(c, scratch_numbers_); });
+    columns_.bytes.for_each([&](std::uint8_t* c) { copy(c, scratch_bytes_); });
+    size_ = n;
+  }
+
   // Contact i becomes the one that was at order[i]: `order` must be a
   // permutation of [0, size) (e.g. the host's sort of its pairs); checked.
   void permute(const std::vector<std::size_t>& order) {
     if (order.size() != size_)
       throw std::invalid_argument("ContactArrays::permute: order has " + std::to_string(order.size()) +
                                   " entries, the storage " + std::to_string(size_) + " contacts");
-    std::vector<bool> seen(size_, false);
-    for (const std::size_t k : order) {
-      if (k >= size_ || seen[k])
-        throw std::invalid_argument("ContactArrays::permute: order is not a permutation of [0, " +
-                                    std::to_string(size_) + "): entry " + std::to_string(k) +
-                                    (k >= size_ ? " out of range" : " repeated"));
-      seen[k] = true;
-    }
-    std::vector<T> numbers(size_);
-    std::vector<std::uint8_t> bytes(size_);
-    const auto gather = [&](auto* c, auto& scratch) {
-      for (std::size_t i = 0; i < size_; ++i) scratch[i] = c[order[i]];
-      std::copy(scratch.begin(), scratch.end(), c);
-    };
-    columns_.numbers.for_each([&](T* c) { gather(c, numbers); });
-    columns_.bytes.for_each([&](std::uint8_t* c) { gather(c, bytes); });
+    for (const std::size_t k : order)
+      if (k == fresh) throw std::invalid_argument("ContactArrays::permute: order names a fresh contact (use gather)");
+    gather(order);
   }
 
   ContactView<T, F> view() noexcept {
@@ -654,6 +679,8 @@ class ContactArrays {
  private:
   std::size_t size_ = 0, capacity_ = 0;
   detail::PlacedColumns<T> columns_;  // the states' columns, then the bonds', in one buffer, capacity_ long
+  std::vector<T> scratch_numbers_;    // gather()'s one column
+  std::vector<std::uint8_t> scratch_bytes_;
 
   detail::PlacedColumns<T> place(std::size_t count) const {
     ContactView<T, F> v;
@@ -670,10 +697,10 @@ class ContactArrays {
   void reallocate(std::size_t count) {
     detail::PlacedColumns<T> bigger = place(count);
     bigger.numbers.for_each_with(columns_.numbers, [&](T* to, T* from) {
-      if (capacity_) std::copy(from, from + size_, to);
+      if (from) std::copy(from, from + size_, to);
     });
     bigger.bytes.for_each_with(columns_.bytes, [&](std::uint8_t* to, std::uint8_t* from) {
-      if (capacity_) std::copy(from, from + size_, to);
+      if (from) std::copy(from, from + size_, to);
     });
     columns_ = std::move(bigger);
     capacity_ = count;
