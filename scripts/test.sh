@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: gcc and clang with warnings
 # as errors, then once more under AddressSanitizer + UndefinedBehaviorSanitizer
-# (there without the slow cemented-sand test).
+# (there without the slow cemented-sand test and the all-feature-set tests).
 # Usage: scripts/test.sh [build-root]   (default: build-test)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +20,10 @@ run() {  # name, ctest arguments (quoted), then extra cmake arguments
 
 run gcc "" -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
 run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
-# The slow cemented-sand test (label "slow") is left out under the sanitizers, where it would take ~10 minutes.
+# Left out under the sanitizers: the slow cemented-sand test (label "slow",
+# ~10 minutes there) and the batched-against-scalar tests of all 104 feature
+# sets (~40 minutes of compilation there; gcc and clang above run them, the
+# named sets of test_batch run here).
 run sanitizers "-LE slow" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONDLAW_SANITIZE=ON \
-    -DBONDLAW_BUILD_BENCHMARKS=OFF
+    -DBONDLAW_BUILD_BENCHMARKS=OFF -DBONDLAW_TEST_ALL_FEATURE_SETS=OFF
 echo "all test configurations passed"

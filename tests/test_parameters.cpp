@@ -29,6 +29,7 @@ TEST_CASE_TEMPLATE("the defaults are the paper's basic set (Section 4.1)", T, fl
   CHECK(p->friction == T(0.5));
   CHECK(p->contact_size_factor == T(0.15));
   CHECK(p->crushing_factor == T(4));
+  CHECK(p->density == T(2650));  // not in the paper: quartz, stated by the library
   const bondlaw::BondMaterial<T> b;
   CHECK(b->youngs_modulus == T(0.05 * 0.7e9));
   CHECK(b->poisson_ratio == T(0.2));
@@ -52,6 +53,7 @@ TEST_CASE_TEMPLATE("invalid particle and bond parameters throw with name, value 
   CHECK(mentions(message_of([] { P({.friction = T(-0.1)}); }), "friction (mu)", "[0, inf)"));
   CHECK(mentions(message_of([] { P({.contact_size_factor = T(1.5)}); }), "contact_size_factor (beta_c)", "(0, 1]"));
   CHECK(mentions(message_of([] { P({.crushing_factor = T(0)}); }), "crushing_factor (f_c)", "(0, inf)"));
+  CHECK(mentions(message_of([] { P({.density = T(-1)}); }), "particle.density (rho)", "(0, inf)"));
   CHECK(mentions(message_of([] { B({.youngs_modulus = T(0)}); }), "bond.youngs_modulus (Eb)", "(0, inf)"));
   CHECK(mentions(message_of([] { B({.poisson_ratio = T(0.5)}); }), "poisson_ratio (nu_b)", "(-1, 0.5)"));
   CHECK(mentions(message_of([] { B({.poisson_ratio = T(-1)}); }), "poisson_ratio (nu_b)", "(-1, 0.5)"));

@@ -63,3 +63,29 @@ TEST_CASE("critical time step: the coupled shear-rolling mode matches power iter
     }
   }
 }
+
+TEST_CASE_TEMPLATE("critical time step of a contact from the law: stiffness, spheres and lever arms in one call", T,
+                   float, double) {
+  // A serial bond across a gap Hb: lever arms R + Hb/2 (un = -Hb), the series springs' stiffness.
+  const bondlaw::ContactLaw<T> law;
+  const T R1 = T(1e-4), R2 = T(1.5e-4), Hb = T(4e-6);
+  const auto bond = law.make_bond(R1, R2, T(0.29) * T(2) * R1, Hb);
+  const auto state = law.form_bond({}, bond, -Hb);
+  const auto s1 = bondlaw::solid_sphere(R1, T(2650)), s2 = bondlaw::solid_sphere(R2, T(2650));
+  // By hand: m = 4/3 pi R^3 rho, I = 0.4 m R^2.
+  CHECK(s1.mass == doctest::Approx(4.0 / 3.0 * 3.141592653589793 * 1e-12 * 2650).epsilon(8 * test::eps<T>));
+  CHECK(s2.moment_of_inertia == doctest::Approx(0.4 * double(s2.mass) * 2.25e-8).epsilon(8 * test::eps<T>));
+  const auto k = law.stiffness(state, &bond, R1, R2);
+  const auto by_hand = bondlaw::critical_time_step(k.normal, k.shear, k.rolling, k.twisting,
+                                                   {s1.mass, s1.moment_of_inertia, R1 + Hb / 2},
+                                                   {s2.mass, s2.moment_of_inertia, R2 + Hb / 2});
+  const auto dt = law.critical_time_step(state, &bond, -Hb, s1, s2);
+  CHECK(dt.normal == by_hand.normal);
+  CHECK(dt.shear_rolling == by_hand.shear_rolling);
+  CHECK(dt.twisting == by_hand.twisting);
+  CHECK(bondlaw::critical_time_step(k, bondlaw::contact_inertia(s1, -Hb), bondlaw::contact_inertia(s2, -Hb)).min() ==
+        dt.min());
+  // The serial bond's springs are in series with the particles' (Eb/Ep = 0.05): softer than the particles
+  // touching, whose step is shorter.
+  CHECK(law.critical_time_step(typename bondlaw::ContactLaw<T>::State{}, nullptr, T(1e-7), s1, s2).min() < dt.min());
+}

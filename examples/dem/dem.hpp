@@ -108,11 +108,9 @@ class Simulation {
     double dt_min = 1e300;
     for (const Pair& p : pairs) {
       const Sphere &a = spheres[p.i], &b = spheres[p.j];
-      const auto k = law_.stiffness(p.state, p.bond >= 0 ? &bonds[std::size_t(p.bond)] : nullptr, a.radius, b.radius);
-      const double overlap = a.radius + b.radius - bondlaw::norm(b.x - a.x);  // lever arms R - un/2
-      const auto c = bondlaw::critical_time_step(k.normal, k.shear, k.rolling, k.twisting,
-                                                 {a.mass, a.inertia, a.radius - overlap / 2},
-                                                 {b.mass, b.inertia, b.radius - overlap / 2});
+      const double overlap = a.radius + b.radius - bondlaw::norm(b.x - a.x);
+      const auto c = law_.critical_time_step(p.state, p.bond >= 0 ? &bonds[std::size_t(p.bond)] : nullptr, overlap,
+                                             {a.radius, a.mass, a.inertia}, {b.radius, b.mass, b.inertia});
       dt_min = std::min(dt_min, c.min());
     }
     for (const Sphere& s : spheres)  // a wall contact: one spring on one sphere

@@ -21,6 +21,7 @@
 #include "state.hpp"
 #include "step.hpp"
 #include "strength.hpp"
+#include "timestep.hpp"
 #include "unbonded.hpp"
 #include "vec3.hpp"
 
@@ -151,6 +152,15 @@ class ContactLaw {
     const auto& p = particle_.values();
     return bondlaw::particle_stiffness(
         p, R, contact_radius_now > T(0) ? contact_radius_now : bondlaw::contact_radius(p.contact_size_factor, R));
+  }
+
+  // The critical time step of one contact now (timestep.hpp): its stiffness,
+  // the two spheres, the lever arms R - un/2 of the overlap un.
+  BONDLAW_HOST_DEVICE CriticalTimeStep<T> critical_time_step(const State& s, const Bond* bond, T overlap,
+                                                             const SphereBody<T>& sphere1,
+                                                             const SphereBody<T>& sphere2) const noexcept {
+    return bondlaw::critical_time_step(stiffness(s, bond, sphere1.radius, sphere2.radius),
+                                       contact_inertia(sphere1, overlap), contact_inertia(sphere2, overlap));
   }
 
   // The stiffness a contact presents now in each direction (unbonded: Table 1;

@@ -68,6 +68,9 @@ class ParticleParameters {
     T friction = T(0.5);             // mu
     T contact_size_factor = T(0.15); // beta_c: Rc = beta_c R
     T crushing_factor = T(4);        // f_c (4: local crushing ignored)
+    // rho [kg/m^3]: the paper states none; quartz sand, as the examples use.
+    // The law does not use it: it is for the host's masses (solid_sphere) and time step.
+    T density = T(2650);
   };
 
   explicit ParticleParameters(const Values& v = Values{}) : values_(v) {
@@ -78,6 +81,7 @@ class ParticleParameters {
                         v.contact_size_factor <= T(1),
                     "particle.contact_size_factor (beta_c)", v.contact_size_factor, "(0, 1]");
     detail::require_positive("particle.crushing_factor (f_c)", v.crushing_factor);
+    detail::require_positive("particle.density (rho)", v.density);
   }
 
   BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }

@@ -13,7 +13,11 @@
 // The shear-rotation mode is often the stiffest: for equal solid spheres
 // A = 7/m, so a bond with Ks,b = Kn,b/2.4 limits the step more than its normal spring.
 // In an assembly a sphere feels all its contacts at once: apply a safety factor
-// (or sum the stiffnesses per sphere).
+// (or sum the stiffnesses per sphere). The examples take 0.2 of the smallest
+// step over all contacts (docs/contact-law.md: a sphere with ~6 bonded
+// neighbours and its wall contacts; 0.2 keeps the energy residual of the
+// demo at 1e-4, 0.4 doubles it). ContactLaw::critical_time_step(state, bond,
+// overlap, sphere1, sphere2) does it all for one contact.
 #pragma once
 
 #include <algorithm>
@@ -21,6 +25,7 @@
 #include <limits>
 
 #include "config.hpp"
+#include "unbonded.hpp"
 
 namespace bondlaw {
 
@@ -56,6 +61,35 @@ BONDLAW_HOST_DEVICE inline CriticalTimeStep<T> critical_time_step(T Kn, T Ks, T 
   const T p = Ks * A, q = Kr * inv_I;
   const T shear_rolling = (p + q) / T(2) + std::sqrt((p - q) * (p - q) / T(4) + Ks * Kr * C * C);
   return {detail::step_for(Kn * inv_m), detail::step_for(shear_rolling), detail::step_for(Kt * inv_I)};
+}
+
+// The same from the stiffness a contact presents (ContactLaw::stiffness).
+template <class T>
+BONDLAW_HOST_DEVICE inline CriticalTimeStep<T> critical_time_step(const ContactStiffness<T>& k, const SphereInertia<T>& s1,
+                                                                  const SphereInertia<T>& s2) noexcept {
+  return critical_time_step(k.normal, k.shear, k.rolling, k.twisting, s1, s2);
+}
+
+// A sphere as the host knows it: its radius, mass and moment of inertia.
+template <class T>
+struct SphereBody {
+  T radius{};             // [m]
+  T mass{};               // [kg]
+  T moment_of_inertia{};  // [kg m^2]
+};
+
+// A solid sphere of radius R and density rho: m = 4/3 pi R^3 rho, I = 0.4 m R^2.
+template <class T>
+BONDLAW_HOST_DEVICE inline SphereBody<T> solid_sphere(T radius, T density) noexcept {
+  const T m = T(4) / T(3) * T(3.14159265358979323846) * radius * radius * radius * density;
+  return {radius, m, T(0.4) * m * radius * radius};
+}
+
+// The inertia a contact of overlap un sees: lever arm R - un/2 (across a
+// serial bond's gap, un = -Hb: R + Hb/2), as the kinematics use it.
+template <class T>
+BONDLAW_HOST_DEVICE inline SphereInertia<T> contact_inertia(const SphereBody<T>& s, T overlap) noexcept {
+  return {s.mass, s.moment_of_inertia, s.radius - overlap / T(2)};
 }
 
 }  // namespace bondlaw

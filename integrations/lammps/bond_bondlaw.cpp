@@ -760,11 +760,10 @@ void BondBondlaw::check_time_step() {
     const Law::Bond bond = view.bond(std::size_t(n));
     const Law &law = laws_[std::size_t(type)];
     const double overlap = kinematics_of(a, b, 0.0).overlap;
-    const bondlaw::ContactStiffness<double> k = law.stiffness(state, &bond, radius[a], radius[b]);
-    const auto inertia = [&](int i) {
-      return bondlaw::SphereInertia<double>{rmass[i], 0.4 * rmass[i] * radius[i] * radius[i], radius[i] - overlap / 2};
+    const auto body = [&](int i) {
+      return bondlaw::SphereBody<double>{radius[i], rmass[i], 0.4 * rmass[i] * radius[i] * radius[i]};
     };
-    const double dt = bondlaw::critical_time_step(k.normal, k.shear, k.rolling, k.twisting, inertia(a), inertia(b)).min();
+    const double dt = law.critical_time_step(state, &bond, overlap, body(a), body(b)).min();
     if (dt < local[0]) local[0] = dt, local[1] = double(pair_key(atom->tag[a], atom->tag[b]));
   }
   struct {
