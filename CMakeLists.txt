@@ -11,12 +11,21 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(BONDLAW_IS_TOP_LEVEL ON)
 endif()
 
-option(BONDLAW_BUILD_TESTS "Build the doctest unit tests" ${BONDLAW_IS_TOP_LEVEL})
-option(BONDLAW_BUILD_BENCHMARKS "Build the Google Benchmark executable bondlaw_bench" ${BONDLAW_IS_TOP_LEVEL})
-option(BONDLAW_BUILD_EXAMPLES "Build the examples" ${BONDLAW_IS_TOP_LEVEL})
-option(BONDLAW_BUILD_TOOLS "Build the programs that generate the documentation figures" ${BONDLAW_IS_TOP_LEVEL})
+# A top-level build builds everything (tests, benchmarks, examples, figure
+# tools, the LAMMPS driver when LAMMPS is found), a subproject nothing;
+# BONDLAW_LIBRARY_ONLY=ON builds nothing either (to install the headers and
+# the package: README), each BONDLAW_BUILD_* can still be set on its own.
+option(BONDLAW_LIBRARY_ONLY "Only the library: every BONDLAW_BUILD_* defaults to OFF" OFF)
+set(bondlaw_build_default ${BONDLAW_IS_TOP_LEVEL})
+if(BONDLAW_LIBRARY_ONLY)
+  set(bondlaw_build_default OFF)
+endif()
+option(BONDLAW_BUILD_TESTS "Build the doctest unit tests" ${bondlaw_build_default})
+option(BONDLAW_BUILD_BENCHMARKS "Build the Google Benchmark executable bondlaw_bench" ${bondlaw_build_default})
+option(BONDLAW_BUILD_EXAMPLES "Build the examples" ${bondlaw_build_default})
+option(BONDLAW_BUILD_TOOLS "Build the programs that generate the documentation figures" ${bondlaw_build_default})
 option(BONDLAW_BUILD_LAMMPS "Build the LAMMPS driver lmp_bondlaw (bond_style bondlaw) when LAMMPS is found"
-       ${BONDLAW_IS_TOP_LEVEL})
+       ${bondlaw_build_default})
 option(BONDLAW_BUILD_FUZZERS "Build the libFuzzer target fuzz_step (clang)" OFF)
 option(BONDLAW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(BONDLAW_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -30,14 +39,23 @@ target_include_directories(bondlaw INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# The flags the library's hot paths want in a host's translation units
+# (docs/contact-law.md): -fno-math-errno (sqrt without an errno branch, so
+# loops vectorize) and, with GCC, -fno-tree-slp-vectorize (the scalar step's
+# 3-vectors without shuffles). Opt-in: link bondlaw::recommended_flags.
+add_library(bondlaw_recommended_flags INTERFACE)
+add_library(bondlaw::recommended_flags ALIAS bondlaw_recommended_flags)
+set_target_properties(bondlaw_recommended_flags PROPERTIES EXPORT_NAME recommended_flags)
+target_compile_options(bondlaw_recommended_flags INTERFACE -fno-math-errno
+                       $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+
 find_package(Eigen3 3.3 QUIET NO_MODULE)
-set(bondlaw_exported_targets bondlaw)
+set(bondlaw_exported_targets bondlaw bondlaw_recommended_flags)
 if(Eigen3_FOUND)
   add_library(bondlaw_eigen INTERFACE)
   add_library(bondlaw::eigen ALIAS bondlaw_eigen)
   set_target_properties(bondlaw_eigen PROPERTIES EXPORT_NAME eigen)
   target_link_libraries(bondlaw_eigen INTERFACE bondlaw Eigen3::Eigen)
-  list(APPEND bondlaw_exported_targets bondlaw_eigen)
 else()
   message(STATUS "bondlaw: Eigen3 not found (Debian: libeigen3-dev): no bondlaw::eigen adapter target")
 endif()
@@ -55,6 +73,12 @@ endif()
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ${bondlaw_exported_targets} EXPORT bondlawTargets)
 install(EXPORT bondlawTargets NAMESPACE bondlaw:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
+# The Eigen adapter target in its own file: the package needs Eigen only
+# where a consumer has it (bondlawConfig.cmake looks for it quietly).
+if(Eigen3_FOUND)
+  install(TARGETS bondlaw_eigen EXPORT bondlawEigenTargets)
+  install(EXPORT bondlawEigenTargets NAMESPACE bondlaw:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
+endif()
 configure_package_config_file(cmake/bondlawConfig.cmake.in ${PROJECT_BINARY_DIR}/bondlawConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bondlaw)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/bondlawConfigVersion.cmake COMPATIBILITY SameMinorVersion
