@@ -34,6 +34,7 @@ struct Options {
   long spheres = 500;
   std::vector<double> contents{0, 1, 3};  // bond volume content Vb/Vs [%]
   double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
+  double defects = 0;  // fraction of eligible pairs left unbonded (Section 5, Fig. 19b)
   unsigned seed = 1;
   long shear_steps = 40000;
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
@@ -57,6 +58,8 @@ bool parse(int argc, char** argv, Options& o) {
       .real("--sigma-t", o.sigma_t, "Pa", "bond tensile strength", cli::positive())
       .real("--m0", o.m0, "", "largest bond slenderness Hb/Db bonded (Section 3)", cli::closed(0, 10))
       .real("--w", o.w, "", "half-width of the beta_b distribution (Eq. 16)", cli::closed_open(0, 1))
+      .real("--defects", o.defects, "", "fraction of the eligible pairs left without a bond (Section 5)",
+            cli::closed_open(0, 1))
       .integer("--seed", o.seed, "", "random seed of the packing and the bond sizes", 0U, 4294967295U)
       .real("--strain", o.strain, "", "axial strain of the shear stage (ln of the height ratio)",
             cli::open_closed(0, 0.9))
@@ -101,51 +104,50 @@ void consolidate(Simulation& s, double stress, long max_steps) {
   s.wall_velocity_low = s.wall_velocity_high = V{};
 }
 
-// Section 3: beta_b from Eq. 16 (truncated normal) for each candidate pair,
-// slenderness limit m0, parallel at contact, serial across a gap. The
-// standard-normal draws z are fixed, so the bond content grows with beta_0
-// and the bisection on beta_0 converges.
-struct Cementation {
-  std::vector<double> z;  // one truncated standard-normal draw per candidate pair
+// Section 3 (bondlaw::cement_pair): every candidate pair of the neighbour
+// list draws beta_b from Eq. 16, bonded if m = Hb/Db <= m0, parallel at
+// contact, serial across a gap; beta_0 for a bond content by bisection
+// (bondlaw::bond_size_for_content). Returns the bond content Vb/Vs.
+double solids_volume(const Simulation& s) {
+  double solids = 0;
+  for (const Sphere& p : s.spheres) solids += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
+  return solids;
+}
 
-  double apply(Simulation& s, double beta_0, double w, double m0, bool commit) {
-    Simulation trial = s;
-    std::size_t k = 0;
-    const double volume_of_bonds = trial.assign_bonds([&](const dem::Pair& p, double gap) {
-      const double beta_b = beta_0 + w * z[k++ % z.size()] / 3;  // Eq. 16 with w = 3 sigma
-      const Sphere &a = trial.spheres[p.i], &b = trial.spheres[p.j];
-      const double Ds = 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius);
-      const double Db = bondlaw::bond_diameter(std::clamp(beta_b, 1e-3, 1.0), Ds);  // Eq. 15
-      const double m = std::max(gap, 0.0) / Db;
-      return m <= m0 ? Db : 0.0;
-    });
-    double solids = 0;
-    for (const Sphere& p : s.spheres) solids += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
-    if (commit) s = std::move(trial);
-    return volume_of_bonds / solids;
-  }
-};
+std::vector<bondlaw::CandidatePair<double>> candidate_pairs(const Simulation& s) {
+  Simulation trial = s;
+  std::vector<bondlaw::CandidatePair<double>> pairs;
+  trial.assign_bonds([&](const dem::Pair& p, double gap) {
+    pairs.push_back({p.i, p.j, trial.spheres[p.i].radius, trial.spheres[p.j].radius, gap});
+    return 0.0;  // none bonded here: only the list
+  });
+  return pairs;
+}
+
+double cement(Simulation& s, const bondlaw::CementationParameters<double>& c) {
+  return s.assign_bonds([&](const dem::Pair& p, double gap) {
+           const auto site = bondlaw::cement_pair(c, {p.i, p.j, s.spheres[p.i].radius, s.spheres[p.j].radius, gap});
+           return site.bonded ? site.Db : 0.0;
+         }) /
+         solids_volume(s);
+}
 
 struct Curve {
   double peak_q = 0, initial_stiffness = 0, residual_q = 0;
 };
 
-Curve run_content(Simulation s, const Options& o, double content, Cementation& cement) {
+Curve run_content(Simulation s, const Options& o, double content) {
   const std::string tag = std::to_string(int(std::lround(content * 10)));
   if (content > 0) {
-    double lo = 0.01, hi = 0.9;
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (cement.apply(s, mid, o.w, o.m0, false) * 100 < content ? lo : hi) = mid;
-    }
-    const double beta_0 = 0.5 * (lo + hi);
-    const double achieved = cement.apply(s, beta_0, o.w, o.m0, true) * 100;
+    bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
+    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, candidate_pairs(s), solids_volume(s));
+    const double achieved = cement(s, bondlaw::CementationParameters<double>(c)) * 100;
     if (std::abs(achieved - content) > 0.02 * content)
       throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
                                cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
-                               cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(beta_0) + ")");
+                               cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(c.beta_0) + ")");
     std::printf("  bond content %.2f %%: beta_0 = %.3f (paper: 0.29 for 1 %%, 0.387 for 3 %%), %zu bonds\n", achieved,
-                beta_0, s.bonds.size());
+                c.beta_0, s.bonds.size());
   } else {
     std::printf("  uncemented\n");
   }
@@ -232,13 +234,9 @@ int run(const Options& o) {
   consolidate(s, 50e3, 20000);
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / dem::solid_fraction(s) - 1);
-  Cementation cement;
-  std::normal_distribution<double> normal;
-  cement.z.resize(s.pairs.size() * 4 + 1024);
-  for (double& z : cement.z) do z = normal(rng); while (std::abs(z) > 3);
   std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa\n");
   for (double content : o.contents) {
-    const Curve c = run_content(s, o, content, cement);
+    const Curve c = run_content(s, o, content);
     std::printf("%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3);
   }
   return 0;

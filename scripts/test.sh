@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: gcc and clang with warnings
 # as errors, then once more under AddressSanitizer + UndefinedBehaviorSanitizer
-# (there without the slow cemented-sand test and the all-feature-set tests).
+# (there without the slow cemented-sand test; the all-feature-set tests run
+# with gcc only).
 # Usage: scripts/test.sh [build-root]   (default: build-test)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,11 +20,14 @@ run() {  # name, ctest arguments (quoted), then extra cmake arguments
 }
 
 run gcc "" -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
-run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
+# The 104-feature-set tests once, with gcc (their compilation is the suite's
+# largest); clang runs the named sets of test_batch.
+run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON \
+    -DBONDLAW_TEST_ALL_FEATURE_SETS=OFF
 # Left out under the sanitizers: the slow cemented-sand test (label "slow",
 # ~10 minutes there) and the batched-against-scalar tests of all 104 feature
-# sets (~40 minutes of compilation there; gcc and clang above run them, the
-# named sets of test_batch run here).
+# sets (~40 minutes of compilation there; gcc above runs them, the named
+# sets of test_batch run here).
 run sanitizers "-LE slow" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONDLAW_SANITIZE=ON \
     -DBONDLAW_BUILD_BENCHMARKS=OFF -DBONDLAW_TEST_ALL_FEATURE_SETS=OFF
 echo "all test configurations passed"

@@ -30,9 +30,9 @@ target_compile_definitions(test_config PRIVATE BONDLAW_PROJECT_VERSION="${PROJEC
 # The batched pass against the scalar step for every feature set the library
 # admits (104), in four programs; at the x86-64 baseline (no FMA to contract
 # into) both paths round alike: bit for bit. Their compilation is the
-# suite's largest (~10 minutes each under the sanitizers); the sanitizer
-# configuration of scripts/test.sh leaves them out (the named sets of
-# test_batch run there).
+# suite's largest (~10 minutes each under the sanitizers); scripts/test.sh
+# builds them with gcc only (clang and the sanitizers run the named sets of
+# test_batch).
 option(BONDLAW_TEST_ALL_FEATURE_SETS "Build the batched-against-scalar tests for all 104 feature sets" ON)
 set(bondlaw_feature_set_parts 0 1 2 3)
 if(NOT BONDLAW_TEST_ALL_FEATURE_SETS)

@@ -435,3 +435,16 @@ TEST_CASE_TEMPLATE("bond_failure: no intact bond, empty terms", T, float, double
   CHECK(f.fn == T(0));
   CHECK(f.fs2 + f.fr2 + f.ft2 == T(0));
 }
+
+TEST_CASE_TEMPLATE("make_bond_from_ratio: Db = beta_b 2R (Eq. 15), the same constants as make_bond", T, float,
+                   double) {
+  const bondlaw::ContactLaw<T> law;
+  const T R1 = T(1e-4), R2 = T(1.5e-4), beta_b = T(0.3), Hb = T(2e-6);
+  const T Db = beta_b * T(2) * (T(2) * R1 * R2 / (R1 + R2));  // by hand: R = 2 R1 R2/(R1 + R2)
+  const auto from_ratio = law.make_bond_from_ratio(R1, R2, beta_b, Hb);
+  const auto from_diameter = law.make_bond(R1, R2, Db, Hb);
+  CHECK(from_ratio.radius == doctest::Approx(Db / 2).epsilon(4 * test::eps<T>));
+  CHECK(from_ratio.normal_stiffness == doctest::Approx(from_diameter.normal_stiffness).epsilon(64 * test::eps<T>));
+  CHECK(from_ratio.kind == bondlaw::BondKind::serial);
+  CHECK_THROWS_AS(law.make_bond_from_ratio(R1, R2, T(1.5), Hb), std::invalid_argument);  // Db > Ds
+}

@@ -10,6 +10,7 @@
 //   Eq. 13 (failure criterion)                failure.hpp
 //   Table 2: one bond's constants, springs    bond.hpp
 //   Eq. 16 (bond distribution)                distribution.hpp
+//   Section 3: cementing a packing            cementation.hpp
 //   Section 4.1 parameters                    parameters.hpp
 //   Section 2.5 post-failure rules            post_failure.hpp
 //   the contact state, events (one table)     state.hpp
@@ -27,6 +28,7 @@
 
 #include "batch.hpp"
 #include "bond.hpp"
+#include "cementation.hpp"
 #include "checkpoint.hpp"
 #include "contact.hpp"
 #include "config.hpp"

@@ -61,6 +61,12 @@ class ContactLaw {
   {
     return make_bond_constants<T, F>(R1, R2, Db, Hb, particle_, material_, fit_, breakable);
   }
+  // The same from the bond size ratio beta_b = Db/Ds (Eqs. 15-16: Ds = 2 R, R the harmonic mean radius).
+  Bond make_bond_from_ratio(T R1, T R2, T beta_b, T Hb, bool breakable = true) const
+    requires(F.bonds)
+  {
+    return make_bond(R1, R2, bond_diameter(beta_b, T(2) * harmonic_mean_radius(R1, R2)), Hb, breakable);
+  }
 
   // The state of a contact whose bond forms now, at the given overlap (a serial
   // bond forms across its gap: overlap = -Hb). Bond material is deposited

@@ -1,14 +1,15 @@
 // make_sample: a cemented sample for LAMMPS, made with the project's own
 // reference integrator (examples/dem): a loose random packing of N spheres
-// compacted by the walls, then bonds assigned as in Section 3 (beta_b from
-// Eq. 16, slenderness limit m0; parallel at contact, serial across a gap).
+// compacted by the walls, then bonds assigned as in Section 3 by the
+// library's bondlaw::cement_pair (beta_b from Eq. 16, slenderness limit m0;
+// parallel at contact, serial across a gap; defects).
 // Writes, into --out DIR:
 //   sample.data      LAMMPS data file (atom_style hybrid sphere bond), one bond type
 //   sample.geometry  atom1 atom2 Db Hb, one line per bond (bond_style bondlaw geometry)
 //   sample.in        variables for the deck: time step, pair granular coefficients
 //                    mapped from Table 1 at the mean radius, box and layer heights
 //
-// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--out DIR] (--help: all, with ranges)
+// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--defects F] [--out DIR] (--help: all, with ranges)
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -24,7 +25,7 @@ namespace {
 struct Options {
   long spheres = 300;
   unsigned seed = 3;
-  double beta0 = 0.29, w = 0.2, m0 = 0.1;
+  double beta0 = 0.29, w = 0.2, m0 = 0.1, defects = 0;
   std::string out = ".";
 };
 
@@ -38,12 +39,18 @@ bool parse(int argc, char **argv, Options &o) {
       .real("--beta0", o.beta0, "", "mean bond size ratio beta_0 (Eq. 16)", cli::open_closed(0, 1))
       .real("--w", o.w, "", "half-width of the beta_b distribution (Eq. 16)", cli::closed_open(0, 1))
       .real("--m0", o.m0, "", "largest bond slenderness Hb/Db bonded (Section 3)", cli::closed(0, 10))
+      .real("--defects", o.defects, "", "fraction of the eligible pairs left without a bond (Section 5)",
+            cli::closed_open(0, 1))
       .path("--out", o.out, "output directory (created if missing)");
   return p.parse(argc, argv);
 }
 
 int run(const Options &o) {
   cli::require_writable_directory(o.out);  // before the minutes of packing
+  // Section 3 (bondlaw::cement_pair; checked here, before the packing): each pair's draw from the seed and its
+  // two spheres.
+  const bondlaw::CementationParameters<double> cementation(
+      {.beta_0 = o.beta0, .w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed});
   constexpr double density = 2650e3;  // quartz x 1e3: quasi-static mass scaling, as in cemented_triaxial
   std::mt19937_64 rng(o.seed);
   const bondlaw::ParticleParameters<double> packing({.friction = 0.1});
@@ -63,18 +70,12 @@ int run(const Options &o) {
     double Db, Hb;
   };
   std::vector<BondLine> bonds;
-  std::normal_distribution<double> normal;
   sim.assign_bonds([&](const dem::Pair &p, double gap) {
-    const dem::Sphere &a = sim.spheres[p.i], &b = sim.spheres[p.j];
-    double z = 0;
-    do z = normal(rng);
-    while (std::abs(z) > 3);  // Eq. 16 is truncated at three standard deviations (w)
-    const double beta_b = std::clamp(o.beta0 + o.w * z / 3, 1e-3, 1.0);
-    const double Db = bondlaw::bond_diameter(beta_b, 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius));  // Eq. 15
-    const double Hb = std::max(gap, 0.0);
-    if (Hb / Db > o.m0) return 0.0;
-    bonds.push_back({p.i, p.j, Db, Hb});
-    return Db;
+    const auto site =
+        bondlaw::cement_pair(cementation, {p.i, p.j, sim.spheres[p.i].radius, sim.spheres[p.j].radius, gap});
+    if (!site.bonded) return 0.0;
+    bonds.push_back({p.i, p.j, site.Db, site.Hb});
+    return site.Db;
   });
 
   const double R = sim.mean_radius();

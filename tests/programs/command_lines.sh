@@ -63,6 +63,7 @@ expect 2 "--shear-steps = 1e12 is out of range" -- "$triaxial" --shear-steps 1e1
 expect 2 "--time-step-fraction = 0 is out of range; valid range: \(0, 1\]" -- "$triaxial" --time-step-fraction 0
 expect 2 "--time-step-fraction = 1.5 is out of range" -- "$triaxial" --time-step-fraction 1.5
 expect 2 "--chi-c-signs = 'minus' is not one of printed\|negative" -- "$triaxial" --chi-c-signs minus
+expect 2 "--defects = 1 is out of range; valid range: \[0, 1\)" -- "$triaxial" --defects 1
 expect 2 "--radius expects a number, got 'abc'" -- "$properties" --radius abc
 # --shear-steps below 5 used to divide by zero (SIGFPE) in the progress report.
 for n in 1 3; do
@@ -85,6 +86,7 @@ expect 1 "output directory not_a_directory/out cannot be created" -- "$triaxial"
 if [ -n "$make_sample" ]; then
   expect 1 "output directory not_a_directory/out cannot be created" -- "$make_sample" --out not_a_directory/out
   expect 2 "--spheres = 1 is out of range" -- "$make_sample" --spheres 1
+  expect 1 "parameter cementation.beta_0 = 0.1 is invalid; valid range: \(w, 1 - w\]" -- "$make_sample" --beta0 0.1 --w 0.2
 fi
 [ $(( $(date +%s) - start )) -le 5 ] || fail "the unwritable directory was found only after $(( $(date +%s) - start )) s"
 
