@@ -154,6 +154,13 @@ TEST_CASE("malformed, truncated and over-long checkpoints are errors; the storag
   CHECK_THROWS_WITH_AS(load(binary.substr(0, binary.size() - 1)), doctest::Contains("truncated"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(load(binary + "x"), doctest::Contains("bytes after"), std::invalid_argument);
+  // The byte columns end the file, 4 bytes each: the states' bond kinds, the constants' kinds, the breakable
+  // flags. Contact 3's byte of each set to 7.
+  std::string bad_kind = binary;
+  bad_kind[bad_kind.size() - 1] = char(7);
+  bad_kind[bad_kind.size() - 1 - 4] = char(7);
+  bad_kind[bad_kind.size() - 1 - 8] = char(7);
+  CHECK_THROWS_WITH_AS(load(bad_kind), doctest::Contains("bond kind out of range"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(load(text.substr(0, text.rfind('\n', text.size() - 2) + 1)),
                        doctest::Contains("4 contacts expected"), std::invalid_argument);
   const std::size_t first_contact = text.find("\ncontact ") + 1;

@@ -197,11 +197,11 @@ void load_contacts(std::istream& in, ContactArrays<T, F>& contacts) {
           if (!in.read(reinterpret_cast<char*>(c), std::streamsize(n)))
             throw std::invalid_argument("checkpoint: truncated binary columns");
         });
-    // The byte columns hold enums and bools: only their valid values.
-    for (std::size_t i = 0; i < n; ++i) {
-      const ContactState<T, F> s = loaded.state(i);
-      if constexpr (F.bonds)
-        if (std::uint8_t(s.bond) > 2) throw std::invalid_argument("checkpoint: contact " + std::to_string(i) + ": bond kind out of range");
+    // The byte columns hold the bond kinds (and flags): only the kinds' valid values.
+    if constexpr (F.bonds) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::uint8_t(loaded.state(i).bond) > 2 || std::uint8_t(loaded.bond(i).kind) > 2)
+          throw std::invalid_argument("checkpoint: contact " + std::to_string(i) + ": bond kind out of range [0, 2]");
     }
   } else {
     std::string line;

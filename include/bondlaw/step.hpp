@@ -330,7 +330,7 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE auto contact_step(const Parameters& law, Cont
     if constexpr (F.energy) {  // what the slider, roller and twister dissipate, and what wear took
       const Vec3<T> shear_old = shear_turned - tangential_increment(shear_rate, n, Ks_p * k.dt);
       commit(s.sliding_dissipation, s.sliding_dissipation + dissipated(shear_old, u.shear_force, shear_turned, Ks_p));
-      // Wear: 0.5 M^2/K before less 0.5 (r M)^2/(r K) = 0.5 |M|^2 r (1 - r)/K now, for each moment.
+      // Wear: 0.5 M^2/K before less 0.5 (r M)^2/(r K) after = 0.5 (1 - r)/r |M|^2/K with M and K after.
       const T worn = T(0.5) * (T(1) - stiffness_ratio) / stiffness_ratio;
       if constexpr (F.rolling) {
         const Vec3<T> rolling_old = rolling_turned - tangential_increment(rolling_rate, n, Kr_p * k.dt);
