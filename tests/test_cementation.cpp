@@ -131,6 +131,12 @@ TEST_CASE("beta_0 for a bond content by bisection; unreachable contents named wi
     INFO("content ", content, ": beta_0 = ", beta_0, ", reached ", reached);
     CHECK(std::abs(reached - content) < 0.01 * content);  // bonds switch on one by one: steps of ~1e-4 of it
   }
+  // Any w: the bisection's upper end 1 - w is kept within the parameters' range (1 - w + w <= 1 after rounding).
+  for (const double w : {0.0, 0.1, 0.15, 0.2, 0.3, 0.35, 0.45}) {
+    auto v = base;
+    v.w = w;
+    CHECK_NOTHROW(bondlaw::bond_size_for_content(0.1, v, pairs, solids));  // reachable for each w here
+  }
   CHECK_THROWS_WITH_AS(bondlaw::bond_size_for_content(0.9, base, pairs, solids),
                        doctest::Contains("cannot be reached"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(bondlaw::bond_size_for_content(-0.1, base, pairs, solids),

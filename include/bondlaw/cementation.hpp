@@ -154,6 +154,7 @@ T bond_size_for_content(T content, typename CementationParameters<T>::Values bas
     return bond_content(CementationParameters<T>(base), pairs, solids_volume);
   };
   T lo = base.w + T(1e-9) * (T(1) - base.w), hi = T(1) - base.w;
+  while (hi + base.w > T(1)) hi = std::nextafter(hi, T(0));  // 1 - w rounded up: beta_0 + w must stay <= 1
   const T low = content_at(lo), high = content_at(hi);
   if (!(content >= low && content <= high))
     throw std::invalid_argument("bondlaw: bond content " + detail::shortest_text(content) +
