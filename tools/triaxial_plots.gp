@@ -2,7 +2,7 @@
 set datafile separator ","
 set terminal pngcairo size 1100,460 font "sans,11"
 set output dir."/triaxial_curves.png"
-set multiplot layout 1,2 title "Triaxial compression at 100 kPa, e_0 = 0.85 (cf. the paper's Fig. 10)"
+set multiplot layout 1,2 title "Drained triaxial compression of the demo's samples (cf. the paper's Fig. 10)"
 set grid
 set key top right
 set xlabel "axial strain (%)"
