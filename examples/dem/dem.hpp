@@ -248,11 +248,7 @@ class Simulation {
       if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondKind::none) {
         next.push_back(pairs[k]);
       } else {  // the pair leaves the list: its dissipation stays in the budget (its springs are unloaded)
-        const Law::State& st = pairs[k].state;
-        retired_.sliding += st.sliding_dissipation;
-        retired_.rolling += st.rolling_dissipation;
-        retired_.twisting += st.twisting_dissipation;
-        retired_.released += st.released_energy;
+        add_dissipation(retired_, pairs[k].state);
       }
     }
     std::sort(next.begin(), next.end(), [](const Pair& a, const Pair& b) { return key(a.i, a.j) < key(b.i, b.j); });
@@ -262,6 +258,14 @@ class Simulation {
   }
 
   static std::uint64_t key(std::uint32_t i, std::uint32_t j) { return (std::uint64_t(i) << 32) | j; }
+
+  // A contact's cumulative dissipated and released energy, into a budget.
+  static void add_dissipation(EnergyBudget& b, const Law::State& s) {
+    b.sliding += s.sliding_dissipation;
+    b.rolling += s.rolling_dissipation;
+    b.twisting += s.twisting_dissipation;
+    b.released += s.released_energy;
+  }
 
   void contact_loads(bool measure_energy) {
     loads_.resize(pairs.size());
@@ -310,12 +314,8 @@ class Simulation {
       m.twisting = retired_.twisting;
       m.released = retired_.released;
       for (std::size_t c = 0; c < pairs.size(); ++c) {
-        const Law::State& st = pairs[c].state;
         m.elastic += elastic_[c];
-        m.sliding += st.sliding_dissipation;
-        m.rolling += st.rolling_dissipation;
-        m.twisting += st.twisting_dissipation;
-        m.released += st.released_energy;
+        add_dissipation(m, pairs[c].state);
       }
     }
   }

@@ -573,8 +573,7 @@ class ContactArrays {
   void erase_swap(std::size_t i) {
     check_index("ContactArrays::erase_swap", i);
     const std::size_t last = size_ - 1;
-    columns_.numbers.for_each([&](T* c) { c[i] = c[last]; });
-    columns_.bytes.for_each([&](std::uint8_t* c) { c[i] = c[last]; });
+    each_column([&](auto* c) { c[i] = c[last]; });
     --size_;
   }
   // Removes contacts [first, last), the others keeping their order (O(size)).
@@ -583,8 +582,7 @@ class ContactArrays {
       throw std::out_of_range("ContactArrays::erase: range [" + std::to_string(first) + ", " + std::to_string(last) +
                               ") is not within [0, " + std::to_string(size_) + ")");
     const std::size_t n = last - first;
-    columns_.numbers.for_each([&](T* c) { std::copy(c + last, c + size_, c + first); });
-    columns_.bytes.for_each([&](std::uint8_t* c) { std::copy(c + last, c + size_, c + first); });
+    each_column([&](auto* c) { std::copy(c + last, c + size_, c + first); });
     size_ -= n;
   }
   void erase(std::size_t i) {
@@ -594,8 +592,7 @@ class ContactArrays {
   void swap_contacts(std::size_t i, std::size_t j) {
     check_index("ContactArrays::swap_contacts", i);
     check_index("ContactArrays::swap_contacts", j);
-    columns_.numbers.for_each([&](T* c) { std::swap(c[i], c[j]); });
-    columns_.bytes.for_each([&](std::uint8_t* c) { std::swap(c[i], c[j]); });
+    each_column([&](auto* c) { std::swap(c[i], c[j]); });
   }
   // Marks a new contact in gather(): zero state and constants.
   static constexpr std::size_t fresh = ~std::size_t(0);
@@ -696,21 +693,25 @@ class ContactArrays {
   }
   void reallocate(std::size_t count) {
     detail::PlacedColumns<T> bigger = place(count);
-    bigger.numbers.for_each_with(columns_.numbers, [&](T* to, T* from) {
+    const auto keep = [&](auto* to, auto* from) {
       if (from) std::copy(from, from + size_, to);
-    });
-    bigger.bytes.for_each_with(columns_.bytes, [&](std::uint8_t* to, std::uint8_t* from) {
-      if (from) std::copy(from, from + size_, to);
-    });
+    };
+    bigger.numbers.for_each_with(columns_.numbers, keep);
+    bigger.bytes.for_each_with(columns_.bytes, keep);
     columns_ = std::move(bigger);
     capacity_ = count;
   }
   void grow_for_one() {
     if (size_ == capacity_) reallocate(capacity_ < 8 ? 16 : capacity_ * 2);
   }
+  // f(column) for every allocated column, the number type's and the byte-wide ones.
+  template <class Each>
+  void each_column(Each&& f) {
+    columns_.numbers.for_each(f);
+    columns_.bytes.for_each(f);
+  }
   void clear_range(std::size_t first, std::size_t last) noexcept {
-    columns_.numbers.for_each([&](T* c) { std::fill(c + first, c + last, T(0)); });
-    columns_.bytes.for_each([&](std::uint8_t* c) { std::fill(c + first, c + last, std::uint8_t(0)); });
+    each_column([&](auto* c) { std::fill(c + first, c + last, std::remove_pointer_t<decltype(c)>(0)); });
   }
   void check_index(const char* where, std::size_t i) const {
     if (i >= size_)

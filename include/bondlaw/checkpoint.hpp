@@ -135,30 +135,24 @@ void save_contacts(std::ostream& out, const ContactArrays<T, F>& contacts,
       out << ' ';
       out.write(buffer, r.ptr - buffer);
     };
+    // One field of a state or of bond constants: a kind or flag as an integer, numbers at full precision.
+    const auto write_field = [&](const char*, auto& v) {
+      using V = std::remove_cvref_t<decltype(v)>;
+      if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
+      else if constexpr (std::is_same_v<V, bool>) out << ' ' << (v ? 1 : 0);
+      else detail::for_each_number<T>(number, v);
+    };
     for (std::size_t i = 0; i < n; ++i) {
       ContactState<T, F> s = contacts.state(i);
       out << "contact";
-      for_each_state_field(
-          [&](const char*, auto& v) {
-            using V = std::remove_cvref_t<decltype(v)>;
-            if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
-            else detail::for_each_number<T>(number, v);
-          },
-          s);
+      for_each_state_field(write_field, s);
       if constexpr (F.bonds) {
         BondConstants<T, F> b = contacts.bond(i);
         out << " |";
-        for_each_bond_field(
-            [&](const char*, auto& v) {
-              using V = std::remove_cvref_t<decltype(v)>;
-              if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
-              else if constexpr (std::is_same_v<V, bool>) out << ' ' << (v ? 1 : 0);
-              else detail::for_each_number<T>(number, v);
-            },
-            b);
+        for_each_bond_field(write_field, b);
       }
       out << '\n';
-      if (!out) detail::check_written(out, "a contact");
+      detail::check_written(out, "a contact");
     }
   }
   out.flush();
@@ -231,26 +225,19 @@ void load_contacts(std::istream& in, ContactArrays<T, F>& contacts) {
                                              std::to_string(limit) + "]");
         return v;
       };
+      const auto read_field = [&](const char* name, auto& v) {
+        using V = std::remove_cvref_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
+        else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
+        else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
+      };
       ContactState<T, F> s{};
-      for_each_state_field(
-          [&](const char* name, auto& v) {
-            using V = std::remove_cvref_t<decltype(v)>;
-            if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
-            else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
-          },
-          s);
+      for_each_state_field(read_field, s);
       loaded.set_state(i, s);
       if constexpr (F.bonds) {
         if (word() != "|") detail::malformed(line_number, "expected '|' before the bond constants");
         BondConstants<T, F> b{};
-        for_each_bond_field(
-            [&](const char* name, auto& v) {
-              using V = std::remove_cvref_t<decltype(v)>;
-              if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
-              else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
-              else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
-            },
-            b);
+        for_each_bond_field(read_field, b);
         loaded.set_bond(i, b);
       }
       if (!word().empty()) detail::malformed(line_number, "more values than the layout has");
