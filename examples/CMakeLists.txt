@@ -10,6 +10,9 @@ if(TARGET bondlaw::eigen)  # a host with raw arrays, through <bondlaw/eigen.hpp>
   bondlaw_output_test(example_raw_arrays raw_arrays "contact 1 \\(spheres 1-2\\) broke by tension")
 endif()
 
+bondlaw_program(batched_host batched_host.cpp)  # the batched path on a host's own particle records
+bondlaw_output_test(example_batched_host batched_host "first breakage at step [0-9]+, 16 bonds broken")
+
 bondlaw_program(bonded_pair bonded_pair.cpp)
 bondlaw_program_test(bonded_pair test_bonded_pair.cpp bonded_pair BONDED_PAIR_EXE)
 

@@ -101,6 +101,16 @@ if(NOT BONDLAW_SANITIZE)
                    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 
+# Compiler messages name a feature set by its switches (features.hpp): a
+# misuse is compiled and its diagnostic searched (GCC; Clang prints values only).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME compile_message_feature_names
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
+                   ${CMAKE_CURRENT_SOURCE_DIR}/compile_messages/feature_names.cpp)
+  set_tests_properties(compile_message_feature_names PROPERTIES
+                       PASS_REGULAR_EXPRESSION "ContactLaw<double, bondlaw::Features{bondlaw::feature::rolling{true}, bondlaw::feature::twisting{true}, bondlaw::feature::bonds{false}")
+endif()
+
 # Device compilation of the step (CUDA): built and run when nvcc is found.
 # Without a GPU the program only reports that it compiled.
 option(BONDLAW_BUILD_CUDA_TEST "Compile the CUDA kernel test when nvcc is found" ON)

@@ -95,6 +95,24 @@ TEST_CASE_TEMPLATE("memory layout of the full-model state, as documented in docs
   CHECK(true);
 }
 
+TEST_CASE("feature switches: one named type each, written and read as bool") {
+  static_assert(std::is_same_v<decltype(Features{}.rolling), bondlaw::feature::rolling>);
+  static_assert(std::is_same_v<decltype(Features{}.energy), bondlaw::feature::energy>);
+  static_assert(sizeof(Features) == 8);  // one bool each
+  constexpr Features f{.twisting = false, .energy = true};
+  static_assert(f.rolling && !f.twisting && f.energy);
+  const bool bits[8] = {f.rolling, f.twisting, f.bonds, f.serial, f.modification1, f.modification2, f.diagnostics,
+                        f.energy};
+  CHECK(bits[0]);
+  CHECK_FALSE(bits[1]);
+  CHECK(bits[7]);
+  Features g;  // a run-time set reads the same
+  g.serial = false;
+  g.modification1 = false;
+  CHECK_FALSE(bool(g.serial));
+  CHECK(g.consistent());
+}
+
 TEST_CASE("inconsistent feature sets are rejected at compile time") {
   static_assert(bondlaw::full_model.consistent());
   static_assert(bondlaw::unbonded_only.consistent());

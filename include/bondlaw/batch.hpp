@@ -233,12 +233,12 @@ struct ContactView {
   State state(std::size_t i) const noexcept { return states.get(i); }
   void set_state(std::size_t i, const State& s) const noexcept { states.set(i, s); }
   Bond bond(std::size_t i) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return bonds.get(i);
   }
   void set_bond(std::size_t i, const Bond& b) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     bonds.set(i, b);
   }
@@ -562,7 +562,7 @@ class ContactArrays {
     return size_++;
   }
   std::size_t push_back(const State& s, const Bond& b)
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     const std::size_t i = push_back(s);
     set_bond(i, b);
@@ -650,12 +650,12 @@ class ContactArrays {
   State state(std::size_t i) const noexcept { return const_cast<ContactArrays&>(*this).view().state(i); }
   void set_state(std::size_t i, const State& s) noexcept { view().set_state(i, s); }
   Bond bond(std::size_t i) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return const_cast<ContactArrays&>(*this).view().bond(i);  // reads only
   }
   void set_bond(std::size_t i, const Bond& b) noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     view().set_bond(i, b);
   }
@@ -742,6 +742,13 @@ class KinematicsArrays {
   }
 
   ContactKinematics<T> get(std::size_t i) const noexcept { return view().get(i); }
+  // The columns, written contact by contact without the dt check (the
+  // caller sets dt once: build_kinematics of host_arrays.hpp).
+  KinematicsColumns<T> columns() noexcept {
+    KinematicsColumns<T> c;
+    detail::bind_columns(c, data_);
+    return c;
+  }
   // Throws std::invalid_argument when k.dt differs from the batch's dt (the
   // batched pass steps every contact with one dt).
   void set(std::size_t i, const ContactKinematics<T>& k) {
@@ -750,9 +757,7 @@ class KinematicsArrays {
       throw std::invalid_argument("KinematicsArrays::set: contact " + std::to_string(i) + " has dt = " +
                                   std::to_string(double(k.dt)) + " s, the batch dt = " + std::to_string(double(dt)) +
                                   " s: one time step per batch");
-    KinematicsColumns<T> c;
-    detail::bind_columns(c, data_);
-    c.set(i, k);
+    columns().set(i, k);
   }
 
  private:
@@ -804,7 +809,7 @@ std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T,
 // components of the state; pass 2 copies whole states, so their arrays must
 // exist all the same. Same flags, passes and breakage calls as step_batch.
 template <class T, Features F, class Shrink, class OnBreakage = NoBreakageHandler>
-  requires(F.bonds)
+  requires(bool(F.bonds))
 std::size_t step_batch_bonds(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
                              const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
                              OnBreakage&& on_breakage = OnBreakage{}) noexcept;

@@ -154,7 +154,7 @@ std::size_t step_batch(const ContactLaw<T, F, Shrink>& law, const ContactView<T,
 }
 
 template <class T, Features F, class Shrink, class OnBreakage>
-  requires(F.bonds)
+  requires(bool(F.bonds))
 std::size_t step_batch_bonds(const ContactLaw<T, F, Shrink>& law, const ContactView<T, F>& c,
                              const KinematicsView<T>& k, const LoadsView<T>& out, std::uint8_t* flags,
                              OnBreakage&& on_breakage) noexcept {

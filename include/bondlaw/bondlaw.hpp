@@ -21,6 +21,7 @@
 //   kinematics of one contact                 kinematics.hpp
 //   critical time step                        timestep.hpp
 //   many contacts at once (SoA)               batch.hpp
+//   the host's particle arrays, batched       host_arrays.hpp
 //   checkpoints: layout tag, save and load    checkpoint.hpp
 //   Eigen and raw-array adapters              eigen.hpp (not included here: include it where needed)
 // Units are SI; normal forces are positive in compression.
@@ -38,6 +39,7 @@
 #include "features.hpp"
 #include "frame_turn.hpp"
 #include "geometry.hpp"
+#include "host_arrays.hpp"
 #include "kinematics.hpp"
 #include "parameters.hpp"
 #include "post_failure.hpp"

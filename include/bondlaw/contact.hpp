@@ -57,13 +57,13 @@ class ContactLaw {
   // gap Hb; Hb = 0 makes a parallel bond) and material (bond.hpp). Throws
   // std::invalid_argument on bad or unrepresentable geometry.
   Bond make_bond(T R1, T R2, T Db, T Hb, bool breakable = true) const
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return make_bond_constants<T, F>(R1, R2, Db, Hb, particle_, material_, fit_, breakable);
   }
   // The same from the bond size ratio beta_b = Db/Ds (Eqs. 15-16: Ds = 2 R, R the harmonic mean radius).
   Bond make_bond_from_ratio(T R1, T R2, T beta_b, T Hb, bool breakable = true) const
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return make_bond(R1, R2, bond_diameter(beta_b, T(2) * harmonic_mean_radius(R1, R2)), Hb, breakable);
   }
@@ -72,7 +72,7 @@ class ContactLaw {
   // bond forms across its gap: overlap = -Hb). Bond material is deposited
   // stress-free; a parallel bond keeps the unbonded loads the contact carries.
   BONDLAW_HOST_DEVICE State form_bond(const State& before, const Bond& bond, T overlap_at_formation) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     State s = before;
     s.bond_shear_force = {};
@@ -96,7 +96,7 @@ class ContactLaw {
   // One step of a bonded (or formerly bonded) contact: the whole contact.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step(const State& state, const Bond& bond,
                                                 const ContactKinematics<T>& k) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return pure_step<StepMode::whole_contact>(state, &bond, k);
   }
@@ -110,7 +110,7 @@ class ContactLaw {
   // (Modification 1), which step(state, k) carries on.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Result step_bond(const State& state, const Bond& bond,
                                                      const ContactKinematics<T>& k) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return pure_step<StepMode::bond_only>(state, &bond, k);
   }
@@ -127,14 +127,14 @@ class ContactLaw {
   // copies of the state in and out of a Result.
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_in_place(State& state, const Bond& bond, const ContactKinematics<T>& k,
                                                         ContactLoads<T>& loads) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return advance<StepMode::whole_contact>(state, &bond, k, loads);
   }
   BONDLAW_HOST_DEVICE BONDLAW_INLINE Event step_bond_in_place(State& state, const Bond& bond,
                                                              const ContactKinematics<T>& k,
                                                              ContactLoads<T>& loads) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     return advance<StepMode::bond_only>(state, &bond, k, loads);
   }
@@ -207,7 +207,7 @@ class ContactLaw {
   // is what the next check would find. For a contact without an intact bond:
   // an empty result (mode intact, every term 0).
   BONDLAW_HOST_DEVICE FailureDiagnostics<T> bond_failure(const State& s, const Bond& bond, T overlap) const noexcept
-    requires(F.bonds)
+    requires(bool(F.bonds))
   {
     if (s.bond == BondKind::none) return {};
     Vec3<T> rolling{};

@@ -5,17 +5,43 @@
 
 #include <type_traits>
 
+#include "config.hpp"
+
 namespace bondlaw {
 
+// One switch per feature, each its own type, so that a compiler message names
+// what is on: GCC prints a feature set as
+//   Features{feature::rolling{true}, feature::twisting{false}, ...}
+// (Clang prints the values only). Each converts from and to bool, so a set
+// is written `Features{.rolling = false}` and read `if constexpr (F.rolling)`
+// (a requires-clause, which takes bool only, reads `requires(bool(F.bonds))`).
+namespace feature {
+#define BONDLAW_FEATURE_SWITCH(name)                                                              \
+  struct name {                                                                                   \
+    bool on;                                                                                      \
+    BONDLAW_HOST_DEVICE constexpr name(bool enabled) noexcept : on(enabled) {} /* NOLINT: implicit */ \
+    BONDLAW_HOST_DEVICE constexpr operator bool() const noexcept { return on; } /* NOLINT: implicit */ \
+  };
+BONDLAW_FEATURE_SWITCH(rolling)
+BONDLAW_FEATURE_SWITCH(twisting)
+BONDLAW_FEATURE_SWITCH(bonds)
+BONDLAW_FEATURE_SWITCH(serial)
+BONDLAW_FEATURE_SWITCH(modification1)
+BONDLAW_FEATURE_SWITCH(modification2)
+BONDLAW_FEATURE_SWITCH(diagnostics)
+BONDLAW_FEATURE_SWITCH(energy)
+#undef BONDLAW_FEATURE_SWITCH
+}  // namespace feature
+
 struct Features {
-  bool rolling = true;        // rolling resistance (Table 1 roller, Table 2 Kr,b)
-  bool twisting = true;       // torsional resistance (Table 1 twister, Table 2 Kt,b)
-  bool bonds = true;          // bonded contacts at all; false: the unbonded law only
-  bool serial = true;         // serial bonds (Fig. 3b); false: parallel bonds only
-  bool modification1 = true;  // Eq. 14 un0 rule after a serial bond breaks (Section 2.5.1)
-  bool modification2 = true;  // contact radius from Rb down to beta_c R after breakage (Section 2.5.2)
-  bool diagnostics = true;    // fs^2, fr^2, ft^2 and the loads in breakage events
-  bool energy = false;        // energy accounting: dissipated work of slider, roller, twister; released at breakage
+  feature::rolling rolling = true;              // rolling resistance (Table 1 roller, Table 2 Kr,b)
+  feature::twisting twisting = true;            // torsional resistance (Table 1 twister, Table 2 Kt,b)
+  feature::bonds bonds = true;                  // bonded contacts at all; false: the unbonded law only
+  feature::serial serial = true;                // serial bonds (Fig. 3b); false: parallel bonds only
+  feature::modification1 modification1 = true;  // Eq. 14 un0 rule after a serial bond breaks (Section 2.5.1)
+  feature::modification2 modification2 = true;  // Rc from Rb down to beta_c R after breakage (Section 2.5.2)
+  feature::diagnostics diagnostics = true;      // fs^2, fr^2, ft^2 and the loads in breakage events
+  feature::energy energy = false;               // dissipated work of slider, roller, twister; released at breakage
 
   // Modifications 1 and 2 and serial bonds need bonds; Modification 1 needs serial bonds.
   constexpr bool consistent() const noexcept {

@@ -1,0 +1,191 @@
+// The host's particle arrays, read and written in place by the batched path:
+// the kinematics of every contact built from the spheres' positions,
+// velocities, angular velocities and radii, and the contacts' loads added to
+// the spheres' forces and torques, whatever the host's layout:
+//   - array of structures (a record per sphere: record_vectors, record_scalars),
+//   - interleaved triples (x[3 i + c], LAMMPS' x, v, omega, f, torque: interleaved),
+//   - structure of arrays (one column per component: column_vectors, columns).
+// Nothing is copied into an AoS scratch of ContactKinematics; both loops do
+// what contact_kinematics and sphere_loads do for one contact, bit for bit.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "batch.hpp"
+#include "kinematics.hpp"
+#include "vec3.hpp"
+
+namespace bondlaw {
+
+// A 3-vector per sphere: component c of sphere i at component[c][i * stride].
+// P is T (written: forces, torques) or const T (read).
+template <class P>
+struct StridedVectors {
+  using T = std::remove_const_t<P>;
+  P* component[3]{};
+  std::ptrdiff_t stride = 1;  // in elements of T
+
+  BONDLAW_INLINE Vec3<T> get(std::size_t i) const noexcept {
+    const auto at = std::ptrdiff_t(i) * stride;
+    return {component[0][at], component[1][at], component[2][at]};
+  }
+  BONDLAW_INLINE void add(std::size_t i, const Vec3<T>& v) const noexcept
+    requires(!std::is_const_v<P>)
+  {
+    const auto at = std::ptrdiff_t(i) * stride;
+    component[0][at] += v.x;
+    component[1][at] += v.y;
+    component[2][at] += v.z;
+  }
+};
+
+// A scalar per sphere (a radius) or per contact (a sphere index): value[i * stride].
+template <class P>
+struct StridedScalars {
+  P* value{};
+  std::ptrdiff_t stride = 1;
+  BONDLAW_INLINE std::remove_const_t<P> operator[](std::size_t i) const noexcept {
+    return value[std::ptrdiff_t(i) * stride];
+  }
+};
+
+// Interleaved triples: sphere i at xyz[3 i], xyz[3 i + 1], xyz[3 i + 2].
+template <class P>
+constexpr StridedVectors<P> interleaved(P* xyz) noexcept {
+  return {{xyz, xyz + 1, xyz + 2}, 3};
+}
+
+// Three columns, one per component.
+template <class P>
+constexpr StridedVectors<P> column_vectors(P* x, P* y, P* z) noexcept {
+  return {{x, y, z}, 1};
+}
+
+// One column.
+template <class P>
+constexpr StridedScalars<P> column(P* values) noexcept {
+  return {values, 1};
+}
+
+namespace detail {
+// The scalar of a 3-vector member type: T[3], std::array<T, 3>, Vec3<T>, Eigen::Matrix<T, 3, 1>.
+template <class M>
+struct VectorScalar;
+template <class T>
+struct VectorScalar<T[3]> {
+  using type = T;
+};
+template <class M>
+  requires requires { typename M::value_type; }
+struct VectorScalar<M> {
+  using type = typename M::value_type;
+};
+template <class T>
+struct VectorScalar<Vec3<T>> {
+  using type = T;
+};
+
+template <class T, class Record>
+std::ptrdiff_t record_stride() {
+  static_assert(sizeof(Record) % sizeof(T) == 0,
+                "a record's size must be a whole number of its scalars for a strided view");
+  return std::ptrdiff_t(sizeof(Record) / sizeof(T));
+}
+}  // namespace detail
+
+// A member of each record that holds three contiguous scalars (T[3],
+// std::array<T, 3>, Vec3<T>, Eigen::Vector3d, ...): `record_vectors(spheres, &Sphere::x)`.
+template <class Record, class Member>
+auto record_vectors(Record* records, Member std::remove_const_t<Record>::*member) noexcept {
+  using Scalar = typename detail::VectorScalar<Member>::type;
+  static_assert(sizeof(Member) == 3 * sizeof(Scalar), "the member must hold exactly three scalars");
+  using P = std::conditional_t<std::is_const_v<Record>, const Scalar, Scalar>;
+  P* x = reinterpret_cast<P*>(&(records->*member));
+  return StridedVectors<P>{{x, x + 1, x + 2}, detail::record_stride<Scalar, Record>()};
+}
+
+// A scalar member of each record: `record_scalars(spheres, &Sphere::radius)`,
+// or a sphere index of each pair record: `record_scalars(pairs, &Pair::i)`.
+template <class Record, class Member>
+auto record_scalars(Record* records, Member std::remove_const_t<Record>::*member) noexcept {
+  using P = std::conditional_t<std::is_const_v<Record>, const Member, Member>;
+  return StridedScalars<P>{&(records->*member), detail::record_stride<Member, Record>()};
+}
+
+// What the kinematics read of each sphere.
+template <class T>
+struct SphereArrays {
+  StridedVectors<const T> position, velocity, angular_velocity;
+  StridedScalars<const T> radius;
+};
+
+// Where the loads go: each sphere's force and torque (added to).
+template <class T>
+struct SphereLoadArrays {
+  StridedVectors<T> force, torque;
+};
+
+// No periodic boundary: sphere 2 is where it is.
+struct NoWrap {
+  template <class T>
+  BONDLAW_INLINE Vec3<T> operator()(std::size_t, const Vec3<T>&, const Vec3<T>& x2) const noexcept {
+    return x2;
+  }
+};
+
+// The kinematics of contacts [0, count) between spheres sphere1[c] and
+// sphere2[c], into `out` (resized to count; its dt set to this step's dt).
+// `wrap(c, x1, x2)` returns where sphere 2's image in contact with sphere 1
+// is (periodic boundaries: x2 plus the host's image shift; by default x2).
+template <class T, class Index, class Wrap = NoWrap>
+void build_kinematics(KinematicsArrays<T>& out, const SphereArrays<T>& spheres, StridedScalars<const Index> sphere1,
+                      StridedScalars<const Index> sphere2, std::size_t count, T dt, Wrap&& wrap = Wrap{}) {
+  if (!(dt > T(0)))
+    throw std::invalid_argument("build_kinematics: dt = " + std::to_string(double(dt)) + " s, must be > 0");
+  if (out.size() != count) out.resize(count);
+  out.dt = dt;
+  KinematicsColumns<T> columns = out.columns();
+  for (std::size_t c = 0; c < count; ++c) {
+    const auto i = std::size_t(sphere1[c]), j = std::size_t(sphere2[c]);
+    const Vec3<T> x1 = spheres.position.get(i);
+    const Vec3<T> x2 = wrap(c, x1, spheres.position.get(j));
+    columns.set(c, contact_kinematics(x1, spheres.velocity.get(i), spheres.angular_velocity.get(i), spheres.radius[i],
+                                      x2, spheres.velocity.get(j), spheres.angular_velocity.get(j), spheres.radius[j],
+                                      dt));
+  }
+}
+
+// The same with plain index arrays (int, std::uint32_t, std::size_t, ...).
+template <class T, class Index, class Wrap = NoWrap>
+void build_kinematics(KinematicsArrays<T>& out, const SphereArrays<T>& spheres, const Index* sphere1,
+                      const Index* sphere2, std::size_t count, T dt, Wrap&& wrap = Wrap{}) {
+  build_kinematics(out, spheres, column(sphere1), column(sphere2), count, dt, std::forward<Wrap>(wrap));
+}
+
+// Adds the loads of contacts [0, loads.size) to their spheres' forces and
+// torques (sphere_loads of each contact), in contact order: the sums do not
+// depend on how the host splits its work elsewhere.
+template <class T, class Index>
+void add_sphere_loads(const SphereLoadArrays<T>& out, StridedScalars<const Index> sphere1,
+                      StridedScalars<const Index> sphere2, const LoadsView<T>& loads,
+                      const KinematicsView<T>& kinematics) noexcept {
+  for (std::size_t c = 0; c < loads.size; ++c) {
+    const SphereLoads<T> s = sphere_loads(loads.get(c), kinematics.get(c));
+    const auto i = std::size_t(sphere1[c]), j = std::size_t(sphere2[c]);
+    out.force.add(i, s.force1);
+    out.torque.add(i, s.torque1);
+    out.force.add(j, s.force2);
+    out.torque.add(j, s.torque2);
+  }
+}
+
+template <class T, class Index>
+void add_sphere_loads(const SphereLoadArrays<T>& out, const Index* sphere1, const Index* sphere2,
+                      const LoadsView<T>& loads, const KinematicsView<T>& kinematics) noexcept {
+  add_sphere_loads(out, column(sphere1), column(sphere2), loads, kinematics);
+}
+
+}  // namespace bondlaw
