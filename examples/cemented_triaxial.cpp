@@ -108,28 +108,12 @@ void consolidate(Simulation& s, double stress, long max_steps) {
 // list draws beta_b from Eq. 16, bonded if m = Hb/Db <= m0, parallel at
 // contact, serial across a gap; beta_0 for a bond content by bisection
 // (bondlaw::bond_size_for_content). Returns the bond content Vb/Vs.
-double solids_volume(const Simulation& s) {
-  double solids = 0;
-  for (const Sphere& p : s.spheres) solids += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
-  return solids;
-}
-
-std::vector<bondlaw::CandidatePair<double>> candidate_pairs(const Simulation& s) {
-  Simulation trial = s;
-  std::vector<bondlaw::CandidatePair<double>> pairs;
-  trial.assign_bonds([&](const dem::Pair& p, double gap) {
-    pairs.push_back({p.i, p.j, trial.spheres[p.i].radius, trial.spheres[p.j].radius, gap});
-    return 0.0;  // none bonded here: only the list
-  });
-  return pairs;
-}
-
 double cement(Simulation& s, const bondlaw::CementationParameters<double>& c) {
   return s.assign_bonds([&](const dem::Pair& p, double gap) {
            const auto site = bondlaw::cement_pair(c, {p.i, p.j, s.spheres[p.i].radius, s.spheres[p.j].radius, gap});
            return site.bonded ? site.Db : 0.0;
          }) /
-         solids_volume(s);
+         dem::solids_volume(s);
 }
 
 struct Curve {
@@ -140,7 +124,7 @@ Curve run_content(Simulation s, const Options& o, double content) {
   const std::string tag = std::to_string(int(std::lround(content * 10)));
   if (content > 0) {
     bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
-    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, candidate_pairs(s), solids_volume(s));
+    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, dem::candidate_pairs(s), dem::solids_volume(s));
     const double achieved = cement(s, bondlaw::CementationParameters<double>(c)) * 100;
     if (std::abs(achieved - content) > 0.02 * content)
       throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +

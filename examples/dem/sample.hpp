@@ -49,10 +49,26 @@ inline Simulation loose_packing(const Law& law, int spheres, double density, std
   return sim;
 }
 
-inline double solid_fraction(const Simulation& s) {
+// The volume of the spheres, Vs (in sphere order).
+inline double solids_volume(const Simulation& s) {
   double v = 0;
-  for (const Sphere& p : s.spheres) v += 4.0 / 3 * pi * p.radius * p.radius * p.radius;
-  return v / s.volume();
+  for (const Sphere& p : s.spheres) v += bondlaw::sphere_volume(p.radius);
+  return v;
+}
+
+inline double solid_fraction(const Simulation& s) { return solids_volume(s) / s.volume(); }
+
+// Section 3's candidate pairs: every pair of a fresh neighbour list (within
+// R1 + R2 + skin), in (i, j) order, ids the sphere indices (what
+// bondlaw::cement_pair and bond_size_for_content take).
+inline std::vector<bondlaw::CandidatePair<double>> candidate_pairs(const Simulation& s) {
+  Simulation trial = s;
+  std::vector<bondlaw::CandidatePair<double>> pairs;
+  trial.assign_bonds([&](const Pair& p, double gap) {
+    pairs.push_back({p.i, p.j, trial.spheres[p.i].radius, trial.spheres[p.j].radius, gap});
+    return 0.0;  // none bonded here: only the list
+  });
+  return pairs;
 }
 
 // Strain-controlled compaction: all walls move in at a fixed speed (a

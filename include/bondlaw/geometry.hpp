@@ -39,6 +39,12 @@ BONDLAW_HOST_DEVICE inline T bond_thickness(T r, T Hb, T Ds) noexcept {
   return Hb + T(4) * r * r / (Ds + root);
 }
 
+// Volume of a sphere of radius R, 4/3 pi R^3: the solids of a packing (bond content Vb/Vs).
+template <class T>
+BONDLAW_HOST_DEVICE constexpr T sphere_volume(T R) noexcept {
+  return T(4) / T(3) * std::numbers::pi_v<T> * R * R * R;
+}
+
 // Volume of bond material: Integral_0^{Db/2} 2 pi r h(r) dr
 //   = pi Db^3 [ m/4 + d (3 - d^2)/24 ],  d = n - sqrt(n^2 - 1) = 1/(n + sqrt(n^2 - 1)).
 // (Cylinder pi Rb^2 (Hb + Ds) minus the two sphere parts; the form above has

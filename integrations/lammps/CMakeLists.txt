@@ -9,7 +9,7 @@ if(NOT LAMMPS_FOUND OR NOT MPI_FOUND)
 endif()
 find_program(BONDLAW_MPIEXEC NAMES mpirun mpiexec)
 
-add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp)
+add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -35,6 +35,9 @@ target_compile_options(lmp_bondlaw PRIVATE -fno-math-errno)
 if(BONDLAW_LAMMPS_ARCH)
   target_compile_options(lmp_bondlaw PRIVATE -march=${BONDLAW_LAMMPS_ARCH})
 endif()
+# bondlaw/cement computes gaps and bond contents as the reference integrator
+# does, to the last bit (the same bonds and Db as make_sample): no FMA contraction.
+set_source_files_properties(cement_bondlaw.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The sample generator uses only the library and the reference integrator.
 find_package(OpenMP COMPONENTS CXX)
@@ -62,7 +65,7 @@ if(BONDLAW_BUILD_TESTS)
              COMMAND bash ${deck_dir}/tests/fix_order.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
                      ${CMAKE_CURRENT_BINARY_DIR}/test_fix_order)
     # Real use: several runs, restarts, bad input and failed writes, the outputs LAMMPS users expect.
-    foreach(name IN ITEMS runs restart)
+    foreach(name IN ITEMS runs restart cement)
       add_test(NAME lammps_${name}
                COMMAND bash ${deck_dir}/tests/${name}.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:make_sample>
                        ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_${name})

@@ -4,6 +4,7 @@
 #include "lammps_fmt_compat.h"  // first: before any LAMMPS header
 
 #include "bond_bondlaw.h"
+#include "lammps_input.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -31,58 +32,9 @@
 #include "utils.h"
 
 using namespace LAMMPS_NS;
+using namespace bondlaw_lammps;
 
 namespace {
-
-using V = bondlaw::Vec3<double>;
-
-V vec(const double *a) { return {a[0], a[1], a[2]}; }
-void add(double *a, const V &b) {
-  a[0] += b.x;
-  a[1] += b.y;
-  a[2] += b.z;
-}
-
-std::uint64_t pair_key(tagint a, tagint b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(a) << 32) ^ std::uint64_t(b);
-}
-
-// The plain-string error calls (the formatted overloads do not link here).
-[[noreturn]] void fail_all(Error *error, const std::string &message) { error->all(FLERR, message); }
-[[noreturn]] void fail_one(Error *error, const std::string &message) { error->one(FLERR, message); }
-
-std::string shortest(double v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return ec == std::errc{} ? std::string(buffer, end) : std::to_string(v);
-}
-
-// `text` as a finite number, the whole token; `where` names the command.
-double number(Error *error, const std::string &where, const std::string &what, const char *text) {
-  double v = 0;
-  const char *end = text + std::strlen(text);
-  const char *first = *text == '+' ? text + 1 : text;
-  const auto [last, ec] = std::from_chars(first, end, v);
-  if (*text == '\0' || ec != std::errc{} || last != end || !std::isfinite(v))
-    fail_all(error, where + ": " + what + " expects a finite number, got '" + std::string(text) + "'");
-  return v;
-}
-
-// `text` as an exact integer in [low, high].
-long long integer(Error *error, const std::string &where, const std::string &what, const char *text, long long low,
-                  long long high) {
-  long long v = 0;
-  const char *end = text + std::strlen(text);
-  const char *first = *text == '+' ? text + 1 : text;
-  const auto [last, ec] = std::from_chars(first, end, v);
-  if (*text == '\0' || ec != std::errc{} || last != end)
-    fail_all(error, where + ": " + what + " expects an integer, got '" + std::string(text) + "'");
-  if (v < low || v > high)
-    fail_all(error, where + ": " + what + " = " + std::string(text) + " is out of range; valid range: [" +
-                        std::to_string(low) + ", " + std::to_string(high) + "]");
-  return v;
-}
 
 // The restart file's mark of the bond style's section and of its record layout.
 constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '3'};
@@ -635,6 +587,22 @@ void BondBondlaw::load_bonds() {
   }
   loaded_build_ = {builds_seen_, neighbor->ncalls, neighbor->lastcall};
   records_behind_ = false;
+}
+
+void BondBondlaw::form_record(int atom_index, int slot, int type, double radius1, double radius2, double Db,
+                              double Hb, double overlap) {
+  if (!storage_) fail_one(error, "bond_style bondlaw: its records do not exist before the style is initialized");
+  Record r{};
+  const Law &law = laws_[std::size_t(type)];
+  try {
+    r.bond = law.make_bond(radius1, radius2, Db, Hb);
+  } catch (const std::invalid_argument &ex) {
+    fail_one(error, "bondlaw/cement: bond of atom " + std::to_string(atom->tag[atom_index]) + ": " + ex.what());
+  }
+  r.state = law.form_bond({}, r.bond, overlap);
+  r.gap = Hb;
+  r.formed = 1.0;
+  std::memcpy(record_of(atom_index, slot), &r, sizeof r);
 }
 
 void BondBondlaw::store_records() {

@@ -90,6 +90,13 @@ class BondBondlaw : public Bond {
   };
   BondReport report(int atom, int slot);
 
+  // For bondlaw/cement (after init()): whether bond type T is a post-failure
+  // type, and the record of a bond just put in slot `slot` of a local atom,
+  // formed now (radius1: the sphere of the smaller atom ID; overlap R1 + R2 - distance).
+  bool is_post_failure_type(int type) const { return coefficients_[std::size_t(type)].post_failure; }
+  void form_record(int atom, int slot, int type, double radius1, double radius2, double Db, double Hb,
+                   double overlap);
+
  private:
   // Material of one bond type (bond_coeff), or the post-failure marker.
   struct TypeCoefficients {

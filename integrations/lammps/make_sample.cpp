@@ -2,14 +2,17 @@
 // reference integrator (examples/dem): a loose random packing of N spheres
 // compacted by the walls, then bonds assigned as in Section 3 by the
 // library's bondlaw::cement_pair (beta_b from Eq. 16, slenderness limit m0;
-// parallel at contact, serial across a gap; defects).
+// parallel at contact, serial across a gap; defects; beta_0 by bisection for
+// a bond content with --content).
 // Writes, into --out DIR:
 //   sample.data      LAMMPS data file (atom_style hybrid sphere bond), one bond type
+//   packing.data     the same spheres without bonds (room for 16 per atom): for bondlaw/cement
 //   sample.geometry  atom1 atom2 Db Hb, one line per bond (bond_style bondlaw geometry)
 //   sample.in        variables for the deck: time step, pair granular coefficients
 //                    mapped from Table 1 at the mean radius, box and layer heights
 //
-// make_sample [--spheres N] [--seed S] [--beta0 B] [--w W] [--m0 M] [--defects F] [--out DIR] (--help: all, with ranges)
+// make_sample [--spheres N] [--seed S] [--beta0 B | --content C] [--w W] [--m0 M] [--defects F] [--out DIR]
+//             (--help: all, with ranges)
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -25,7 +28,7 @@ namespace {
 struct Options {
   long spheres = 300;
   unsigned seed = 3;
-  double beta0 = 0.29, w = 0.2, m0 = 0.1, defects = 0;
+  double beta0 = 0.29, content = 0, w = 0.2, m0 = 0.1, defects = 0;
   std::string out = ".";
 };
 
@@ -37,6 +40,9 @@ bool parse(int argc, char **argv, Options &o) {
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .integer("--seed", o.seed, "", "random seed of the packing and the bond sizes", 0U, 4294967295U)
       .real("--beta0", o.beta0, "", "mean bond size ratio beta_0 (Eq. 16)", cli::open_closed(0, 1))
+      .real("--content", o.content, "%",
+            "bond content Vb/Vs to reach by choosing beta_0 (bisection); 0: --beta0 as given",
+            cli::closed_open(0, 100))
       .real("--w", o.w, "", "half-width of the beta_b distribution (Eq. 16)", cli::closed_open(0, 1))
       .real("--m0", o.m0, "", "largest bond slenderness Hb/Db bonded (Section 3)", cli::closed(0, 10))
       .real("--defects", o.defects, "", "fraction of the eligible pairs left without a bond (Section 5)",
@@ -49,8 +55,10 @@ int run(const Options &o) {
   cli::require_writable_directory(o.out);  // before the minutes of packing
   // Section 3 (bondlaw::cement_pair; checked here, before the packing): each pair's draw from the seed and its
   // two spheres.
-  const bondlaw::CementationParameters<double> cementation(
-      {.beta_0 = o.beta0, .w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed});
+  // With --content, beta_0 is found after the packing (a mid-range value stands in for the check).
+  bondlaw::CementationParameters<double>::Values values{
+      .beta_0 = o.content > 0 ? 0.5 : o.beta0, .w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
+  bondlaw::CementationParameters<double> cementation(values);
   constexpr double density = 2650e3;  // quartz x 1e3: quasi-static mass scaling, as in cemented_triaxial
   std::mt19937_64 rng(o.seed);
   const bondlaw::ParticleParameters<double> packing({.friction = 0.1});
@@ -63,6 +71,12 @@ int run(const Options &o) {
   }
   sim.wall_velocity_low = sim.wall_velocity_high = dem::V{};
   sim.law_ = dem::Law{};  // the paper's basic set from here on (friction 0.5), as bond_style bondlaw's defaults
+
+  if (o.content > 0) {
+    values.beta_0 =
+        bondlaw::bond_size_for_content(o.content / 100, values, dem::candidate_pairs(sim), dem::solids_volume(sim));
+    cementation = bondlaw::CementationParameters<double>(values);
+  }
 
   // Bonds: every neighbour-list pair whose drawn Db gives m = Hb/Db within [0, m0].
   struct BondLine {
@@ -90,20 +104,35 @@ int run(const Options &o) {
 
   // Sample coordinates: the box the walls left, padded so that LAMMPS's fixed boundaries hold every sphere.
   const double pad = 4 * R;
+  const auto print_atoms = [&](cli::OutputFile &file) {
+    file.print("Atoms # hybrid\n\n");
+    for (std::size_t i = 0; i < sim.spheres.size(); ++i) {
+      const dem::Sphere &s = sim.spheres[i];
+      file.print("%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
+    }
+  };
+  const auto print_box = [&](cli::OutputFile &file) {
+    file.print("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad, sim.high.x + pad,
+               sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
+  };
   cli::OutputFile data(o.out + "/sample.data");
   data.print("cemented sample by bondlaw make_sample: %ld spheres, %zu bonds, seed %u\n\n", o.spheres, bonds.size(),
              o.seed);
   data.print("%zu atoms\n%zu bonds\n1 atom types\n1 bond types\n\n", sim.spheres.size(), bonds.size());
-  data.print("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad, sim.high.x + pad,
-             sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
-  data.print("Atoms # hybrid\n\n");
-  for (std::size_t i = 0; i < sim.spheres.size(); ++i) {
-    const dem::Sphere &s = sim.spheres[i];
-    data.print("%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
-  }
+  print_box(data);
+  print_atoms(data);
   data.print("\nBonds\n\n");
   for (std::size_t n = 0; n < bonds.size(); ++n) data.print("%zu 1 %zu %zu\n", n + 1, bonds[n].i + 1, bonds[n].j + 1);
   data.close();
+
+  // The packing alone (sphere i is atom i + 1, as above), for bondlaw/cement in LAMMPS.
+  cli::OutputFile packing_data(o.out + "/packing.data");
+  packing_data.print("uncemented packing by bondlaw make_sample: %ld spheres, seed %u\n\n", o.spheres, o.seed);
+  packing_data.print("%zu atoms\n0 bonds\n1 atom types\n1 bond types\n16 extra bond per atom\n\n",
+                     sim.spheres.size());
+  print_box(packing_data);
+  print_atoms(packing_data);
+  packing_data.close();
 
   cli::OutputFile geometry(o.out + "/sample.geometry");
   geometry.print("# atom1 atom2 Db Hb [m]\n");
@@ -120,8 +149,8 @@ int run(const Options &o) {
   in.print("variable area equal %.17g\nvariable height equal %.17g\n",
            (sim.high.x - sim.low.x) * (sim.high.y - sim.low.y), sim.high.z - sim.low.z);
   in.close();
-  std::printf("%ld spheres, %zu bonds (void ratio %.3f) in %s\n", o.spheres, bonds.size(),
-              1 / dem::solid_fraction(sim) - 1, o.out.c_str());
+  std::printf("%ld spheres, %zu bonds, beta_0 = %.17g (void ratio %.3f) in %s\n", o.spheres, bonds.size(),
+              values.beta_0, 1 / dem::solid_fraction(sim) - 1, o.out.c_str());
   return 0;
 }
 
