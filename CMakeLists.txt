@@ -104,6 +104,13 @@ endif()
 if(BONDLAW_BUILD_LAMMPS AND NOT BONDLAW_SANITIZE)
   add_subdirectory(integrations/lammps)
 endif()
+# The Python module: on when pybind11, Python and numpy are found (not under
+# the sanitizers: an instrumented module cannot load into the interpreter).
+option(BONDLAW_BUILD_PYTHON "Build the Python module bondlaw (pybind11, numpy) when they are found"
+       ${bondlaw_build_default})
+if(BONDLAW_BUILD_PYTHON AND NOT BONDLAW_SANITIZE)
+  add_subdirectory(python)
+endif()
 # The programs' command lines and outputs as a user meets them (after every
 # subdirectory: make_sample comes with the LAMMPS integration).
 if(BONDLAW_BUILD_TESTS AND BONDLAW_BUILD_EXAMPLES)

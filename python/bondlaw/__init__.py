@@ -1,0 +1,198 @@
+"""bondlaw: the 3D bonded contact model of Shen, Jiang & Thornton (Computers
+and Geotechnics 75, 2016) from Python.
+
+The formulas (vectorized over numpy arrays, float64 and float32), the
+parameter sets, one contact's step, the batched step over numpy columns the
+caller owns (no copies), Section 3's cementation and calibration helpers.
+Units are SI; normal forces are positive in compression. See docs/python.md.
+
+    import bondlaw
+    law = bondlaw.ContactLaw()                                  # the paper's basic set
+    bond = law.make_bond(1e-4, 1e-4, 0.29 * 2e-4, 0.0)          # R1, R2, Db, Hb [m]
+    state = law.form_bond(bondlaw.State(), bond, 0.0)
+    k = bondlaw.contact_kinematics([0, 0, 0], [0, 0, 0], [0, 0, 0], 1e-4, [0, 0, 2.000001e-4], [0, 0, 0], [0, 0, 0],
+                                   1e-4, 1e-8)                 # 0.1 nm apart: the bond in tension
+    print(law.step(state, bond, k).loads.force)                 # [0 0 -3.0e-06] N
+"""
+
+import numpy as _np
+
+from . import _core
+from ._core import (  # noqa: F401  (the public names)
+    BondKind,
+    BondMaterial,
+    CrushedNormal,
+    FailureFit,
+    FailureMode,
+    ParticleParameters,
+    PostFailureParameters,
+    ShrinkingMoments,
+    SlipMeasure,
+    beta0_for_content,
+    bond_size_samples,
+    cement_pairs,
+    pair_standard_normal,
+)
+
+FORMULAS = [name for name in dir(_core.f64) if not name.startswith("_")]
+
+
+def _formula(name):
+    f64, f32 = getattr(_core.f64, name), getattr(_core.f32, name)
+
+    def formula(*args, **kwargs):
+        dtype = _np.result_type(*args, *kwargs.values())
+        return (f32 if dtype in (_np.float32, _np.float16) else f64)(*args, **kwargs)
+
+    formula.__name__ = formula.__qualname__ = name
+    formula.__doc__ = (f64.__doc__ or "") + (
+        "\n\nVectorized with numpy broadcasting: scalars in, a float out; arrays in, an array out. "
+        "In float32 when numpy's result type of the arguments is float32, else float64.")
+    return formula
+
+
+for _name in FORMULAS:
+    globals()[_name] = _formula(_name)
+del _name
+
+from .calibration import Calibration, calibrate  # noqa: F401
+from . import examples  # noqa: F401
+
+__all__ = [name for name in dir() if not name.startswith("_")]
+
+EVENT_DTYPE = _core.event_dtype()
+
+
+def _suffix(dtype):
+    dtype = _np.dtype(dtype)
+    if dtype == _np.float64:
+        return "64"
+    if dtype == _np.float32:
+        return "32"
+    raise TypeError(f"dtype must be float64 or float32, got {dtype}")
+
+
+def ContactLaw(particle=None, material=None, fit=None, post_failure=None, dtype=_np.float64):
+    """The contact law (full model with energy accounting) in float64 or float32.
+
+    Each parameter set defaults to the paper's basic set; invalid values raise
+    ValueError naming the parameter and its valid range."""
+    cls = getattr(_core, "ContactLaw" + _suffix(dtype))
+    return cls(particle or ParticleParameters(), material or BondMaterial(), fit or FailureFit(),
+               post_failure or PostFailureParameters())
+
+
+def State(dtype=_np.float64):
+    """A fresh (zero) contact state with named fields."""
+    return getattr(_core, "State" + _suffix(dtype))()
+
+
+def Kinematics(dtype=_np.float64):
+    """Empty kinematics of one contact (fill its fields, or use contact_kinematics)."""
+    return getattr(_core, "Kinematics" + _suffix(dtype))()
+
+
+def contact_kinematics(x1, v1, w1, R1, x2, v2, w2, R2, dt, dtype=_np.float64):
+    """One contact's kinematics from its two spheres' positions, velocities,
+    angular velocities and radii (kinematics.hpp)."""
+    return getattr(_core, "contact_kinematics" + _suffix(dtype))(x1, v1, w1, R1, x2, v2, w2, R2, dt)
+
+
+class Columns:
+    """A group of numpy columns (one attribute per field of a table)."""
+
+    def __init__(self, arrays):
+        self.__dict__.update(arrays)
+
+    def __repr__(self):
+        fields = ", ".join(f"{name}{tuple(a.shape)}" for name, a in self.__dict__.items())
+        return f"Columns({fields})"
+
+
+def _allocate(group, size, dtype):
+    """The columns of one group in one buffer: 64-byte aligned, and large
+    ones a cache line further along the 4 KiB page each (so that the batch's
+    streams do not alias in L1, as the C++ ContactArrays does)."""
+    layout = [entry for entry in getattr(_core, "layout" + _suffix(dtype))() if entry[0] == group]
+    shapes = [((rows, size) if rows else (size,), _np.dtype(column_dtype)) for _, _, rows, column_dtype in layout]
+    offsets, end = [], 0
+    for index, (shape, column_dtype) in enumerate(shapes):
+        nbytes = int(_np.prod(shape)) * column_dtype.itemsize
+        if nbytes >= 65536:
+            end = -(-end // 4096) * 4096 + (index % 64) * 64
+        else:
+            end = -(-end // 64) * 64
+        offsets.append(end)
+        end += nbytes
+    buffer = _np.zeros(end + 64, dtype=_np.uint8)
+    start = (-buffer.ctypes.data) % 64
+    arrays = {}
+    for (_, name, _, _), (shape, column_dtype), offset in zip(layout, shapes, offsets):
+        nbytes = int(_np.prod(shape)) * column_dtype.itemsize
+        arrays[name] = buffer[start + offset:start + offset + nbytes].view(column_dtype).reshape(shape)
+    return Columns(arrays)
+
+
+def _assign(columns, name, value, index):
+    column = getattr(columns, name)
+    if hasattr(value, "Rnc"):  # BondStrength: its four columns
+        value = [value.Rnc, value.Rnt, value.inv_normal_range, value.inv_moment_range]
+    elif not isinstance(value, (int, float, bool, _np.ndarray)):
+        value = int(value)  # an enumeration
+    if column.ndim == 2:
+        column[:, index] = _np.asarray(value, dtype=column.dtype).reshape(-1, *([1] if not isinstance(index, int) else []))
+    else:
+        column[index] = value
+
+
+class Contacts:
+    """Structure-of-arrays storage of `size` contacts for ContactLaw.step_batch:
+    `state.<field>` and `bond.<field>` are numpy arrays (vectors as (3, size)),
+    stepped in place. Zero is a fresh unbonded contact."""
+
+    def __init__(self, size, dtype=_np.float64):
+        self.size = int(size)
+        self.dtype = _np.dtype(dtype)
+        self.state = _allocate("state", self.size, dtype)
+        self.bond = _allocate("bond", self.size, dtype)
+        self.flags = _np.zeros(self.size, dtype=_np.uint8)  # scratch of the batched pass
+
+    def set(self, index, state, bond=None):
+        """Stores one contact's state (and bond constants) at `index`
+        (an int, a slice or an index array: the same values at each)."""
+        for name in self.state.__dict__:
+            _assign(self.state, name, getattr(state, name), index)
+        if bond is not None:
+            for name in self.bond.__dict__:
+                _assign(self.bond, name, getattr(bond, name), index)
+
+    def get_state(self, index):
+        """Contact `index`'s state as a State object."""
+        s = State(self.dtype)
+        for name, column in self.state.__dict__.items():
+            value = column[:, index] if column.ndim == 2 else column[index]
+            current = getattr(s, name)
+            if isinstance(current, _np.ndarray):
+                setattr(s, name, value)
+            elif isinstance(current, (float, int)) and not hasattr(current, "name"):
+                setattr(s, name, type(current)(value))
+            else:
+                setattr(s, name, type(current)(int(value)))
+        return s
+
+
+class KinematicsColumns:
+    """One step's kinematics of `size` contacts (kinematics.hpp's fields) and one dt."""
+
+    def __init__(self, size, dt=0.0, dtype=_np.float64):
+        self.size = int(size)
+        self.dt = dt
+        self.__dict__.update(_allocate("kinematics", self.size, dtype).__dict__)
+
+
+class LoadColumns:
+    """The loads of `size` contacts (what sphere 1 exerts on sphere 2)."""
+
+    def __init__(self, size, dtype=_np.float64):
+        self.size = int(size)
+        self.__dict__.update(_allocate("loads", self.size, dtype).__dict__)

@@ -1,0 +1,134 @@
+"""The example programs as Python calls: their CSV columns as numpy arrays.
+
+The programs are the C++ examples (examples/*.cpp) built with the project;
+they are found in $BONDLAW_EXAMPLES_DIR, else the build tree this package
+came from, else on PATH. Long runs show a progress bar (tqdm, if installed);
+Ctrl-C stops the program and raises KeyboardInterrupt."""
+
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+
+import numpy as np
+
+try:
+    from . import _paths
+except ImportError:  # an installed package without a build tree
+    _paths = None
+
+
+def program(name):
+    """The path of example program `name`."""
+    for directory in (os.environ.get("BONDLAW_EXAMPLES_DIR"), getattr(_paths, "examples_dir", "")):
+        if directory and os.access(os.path.join(directory, name), os.X_OK):
+            return os.path.join(directory, name)
+    found = shutil.which(name)
+    if not found:
+        raise FileNotFoundError(f"bondlaw.examples: program {name} not found: build the examples "
+                                "(cmake -DBONDLAW_BUILD_EXAMPLES=ON) and set BONDLAW_EXAMPLES_DIR")
+    return found
+
+
+def read_csv(path):
+    """A CSV file with a header row as {column: numpy array}."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise ValueError(f"{path}: empty")
+    header, body = rows[0], rows[1:]
+    columns = {}
+    for k, name in enumerate(header):
+        values = [r[k] for r in body]
+        try:
+            columns[name] = np.array([float(v) for v in values])
+        except ValueError:
+            columns[name] = np.array(values)
+    return columns
+
+
+def _arguments(options):
+    args = []
+    for key, value in options.items():
+        if value is None:
+            continue
+        args.append("--" + key.replace("_", "-"))
+        if isinstance(value, (list, tuple)):
+            args.append(",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in value))
+        else:
+            args.append(repr(value) if isinstance(value, float) else str(value))
+    return args
+
+
+def run(name, options, total=None, progress=True, description=None):
+    """Runs example `name` with --key value options; returns its standard
+    output lines. A progress bar counts its output lines against `total`."""
+    command = [program(name)] + _arguments(options)
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=total, desc=description or name, unit="line", leave=False)
+        except ImportError:
+            bar = None
+    lines = []
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+    try:
+        for line in child.stdout:
+            lines.append(line.rstrip("\n"))
+            if bar is not None:
+                bar.update(1)
+        child.wait()
+    except KeyboardInterrupt:  # stop the program cleanly, then let the caller see the interrupt
+        os.killpg(child.pid, signal.SIGTERM)
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            os.killpg(child.pid, signal.SIGKILL)
+            child.wait()
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    error = child.stderr.read()
+    child.stderr.close()
+    child.stdout.close()
+    if child.returncode != 0:
+        raise RuntimeError(f"{name} {' '.join(command[1:])}: exit status {child.returncode}: {error.strip()}")
+    return lines
+
+
+def bonded_pair(**options):
+    """One bonded pair driven to breakage (examples/bonded_pair): options as
+    its command line (bond="serial", path="shear+rolling", sigma_t=7e6, ...).
+    Returns the load history {column: array} and "summary", its breaking line."""
+    with tempfile.TemporaryDirectory() as directory:
+        path = os.path.join(directory, "pair.csv")
+        lines = run("bonded_pair", {**options, "csv": path}, progress=False)
+        result = read_csv(path)
+    result["summary"] = lines[-1] if lines else ""
+    return result
+
+
+def triaxial(out=None, progress=True, **options):
+    """Drained triaxial tests of the reference integrator
+    (examples/cemented_triaxial): options as its command line (spheres=500,
+    contents=[0, 1, 3], confining=1e5, sigma_t=7e6, ...). Returns {content:
+    {"curve": {column: array}, "breakage": {column: array}}} and "log"."""
+    contents = options.get("contents", [0, 1, 3])
+    with tempfile.TemporaryDirectory() as scratch:
+        directory = out or scratch
+        lines = run("cemented_triaxial", {**options, "out": directory}, total=None, progress=progress,
+                    description="cemented_triaxial")
+        result = {"log": lines}
+        for content in contents:
+            tag = str(int(round(float(content) * 10)))
+            entry = {"curve": read_csv(os.path.join(directory, f"triaxial_{tag}.csv"))}
+            breakage = os.path.join(directory, f"breakage_{tag}.csv")
+            if os.path.exists(breakage):
+                entry["breakage"] = read_csv(breakage)
+            result[float(content)] = entry
+    return result

@@ -1,0 +1,132 @@
+"""Section 3 from Python, the calibration helper, and the example programs
+called from Python (their CSV columns as numpy arrays; Ctrl-C stops them)."""
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import bondlaw
+
+
+def candidate_pairs(n=400, seed=2):
+    rng = np.random.default_rng(seed)
+    i = rng.integers(0, 1000, n).astype(np.uint64)
+    j = i + 1 + rng.integers(0, 1000, n).astype(np.uint64)
+    r1, r2 = rng.uniform(0.8e-4, 1.2e-4, n), rng.uniform(0.8e-4, 1.2e-4, n)
+    gap = np.where(rng.random(n) < 0.6, 0.0, rng.uniform(0, 1e-5, n))
+    return i, j, r1, r2, gap
+
+
+def test_cement_pairs_rules_and_order_independence():
+    i, j, r1, r2, gap = candidate_pairs()
+    sites = bondlaw.cement_pairs(i, j, r1, r2, gap, beta_0=0.29, w=0.2, m0=0.1, seed=4)
+    Ds = 2 * bondlaw.harmonic_mean_radius(r1, r2)
+    assert np.all(np.abs(sites["beta_b"] - 0.29) <= 0.2)
+    assert np.array_equal(sites["bonded"], sites["Hb"] <= 0.1 * sites["Db"])
+    assert np.allclose(sites["Db"], sites["beta_b"] * Ds, rtol=1e-15)
+    assert np.array_equal(sites["volume"] > 0, sites["bonded"])
+    order = np.random.default_rng(1).permutation(len(i))  # swapped ids and another order: the same draws
+    again = bondlaw.cement_pairs(j[order], i[order], r2[order], r1[order], gap[order], beta_0=0.29, seed=4)
+    assert np.array_equal(again["beta_b"], sites["beta_b"][order])
+    with pytest.raises(ValueError, match=r"cementation.defects = 1.5 is invalid"):
+        bondlaw.cement_pairs(i, j, r1, r2, gap, defects=1.5)
+
+
+def test_beta0_for_content_reaches_the_content():
+    i, j, r1, r2, gap = candidate_pairs()
+    solids = float(np.sum(bondlaw.sphere_volume(np.full(300, 1e-4))))
+    beta0 = bondlaw.beta0_for_content(0.01, i, j, r1, r2, gap, solids, w=0.1, seed=4)
+    sites = bondlaw.cement_pairs(i, j, r1, r2, gap, beta_0=beta0, w=0.1, seed=4)
+    assert sites["volume"].sum() / solids == pytest.approx(0.01, rel=0.01)
+    with pytest.raises(ValueError, match="cannot be reached"):
+        bondlaw.beta0_for_content(0.9, i, j, r1, r2, gap, solids)
+
+
+def test_calibrate_an_analytic_measure_and_its_errors():
+    calls = []
+
+    def measure(x):
+        calls.append(x)
+        return 3 * x ** 0.8
+    result = bondlaw.calibrate(measure, 30.0, 1.0, 1000.0, tolerance=1e-4, budget=20)
+    assert result.converged and abs(result.measured - 30) <= 30e-4
+    assert result.value == pytest.approx((10) ** (1 / 0.8), rel=2e-4)
+    assert len(result.runs) == len(calls) <= 20
+    with pytest.raises(ValueError, match="not between the ends"):
+        bondlaw.calibrate(measure, 1e6, 1.0, 10.0)
+    short = bondlaw.calibrate(lambda x: x ** 3, 2.0, 0.5, 100.0, tolerance=1e-12, budget=4)
+    assert not short.converged and len(short.runs) == 4
+
+
+def test_calibrate_sigma_t_to_a_bonded_pairs_tensile_strength():
+    # The strength a pulled pair shows is Rnt = chi_t sigma_t pi Db^2/4: found from the runs, not from the formula.
+    R, Db = 1e-4, 0.29 * 2e-4
+
+    def breaking_force(sigma_t):
+        law = bondlaw.ContactLaw(material=bondlaw.BondMaterial(tensile_strength=sigma_t))
+        bond = law.make_bond(R, R, Db, 0.0)
+        state = law.form_bond(bondlaw.State(), bond, 0.0)
+        contacts = bondlaw.Contacts(1)
+        contacts.set(0, state, bond)
+        k = bondlaw.KinematicsColumns(1, dt=1e-8)
+        k.normal[2] = 1
+        k.radius1[:] = k.radius2[:] = R
+        loads = bondlaw.LoadColumns(1)
+        for step in range(1, 100000):
+            k.overlap[0] = -2e-10 * step  # 6e-6 N a step on Kn,b ~ 3e4 N/m
+            events = law.step_batch(contacts, k, loads)
+            if len(events):
+                return -events["normal_force"][0]
+        raise AssertionError("no breakage")
+    target = 5.0e-3  # N
+    result = bondlaw.calibrate(breaking_force, target, 1e5, 2e7, tolerance=2e-3, budget=12)
+    assert result.converged, result
+    assert result.value * np.pi * Db ** 2 / 4 == pytest.approx(target, rel=4e-3)
+
+
+def test_bonded_pair_program_from_python():
+    try:
+        bondlaw.examples.program("bonded_pair")
+    except FileNotFoundError:
+        pytest.skip("examples not built")
+    result = bondlaw.examples.bonded_pair(bond="parallel", path="tension", steps=500)
+    assert "tension" in result["summary"]
+    assert all(isinstance(v, np.ndarray) for k, v in result.items() if k != "summary")
+    assert len(next(iter(v for k, v in result.items() if k != "summary"))) > 100
+    with pytest.raises(RuntimeError, match="--path"):
+        bondlaw.examples.bonded_pair(path="sideways")
+
+
+def test_triaxial_from_python_and_ctrl_c_stops_it():
+    try:
+        bondlaw.examples.program("cemented_triaxial")
+    except FileNotFoundError:
+        pytest.skip("examples not built")
+    result = bondlaw.examples.triaxial(spheres=40, contents=[0, 1], shear_steps=500, strain=0.01, progress=False)
+    assert set(result) == {"log", 0.0, 1.0}
+    curve = result[1.0]["curve"]
+    assert curve["q_kPa"].max() > 0 and len(curve["axial_strain"]) > 3
+    assert "breakage" in result[1.0]
+    # Ctrl-C during a long run: the program is stopped, KeyboardInterrupt reaches the caller.
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    started = time.time()
+    with pytest.raises(KeyboardInterrupt):
+        bondlaw.examples.triaxial(spheres=2000, contents=[0], progress=False)
+    timer.cancel()
+    assert time.time() - started < 30
+    assert not any("cemented_triaxial" in open(f"/proc/{p}/cmdline").read()
+                   for p in os.listdir("/proc") if p.isdigit() and os.path.exists(f"/proc/{p}/cmdline")
+                   and int(p) != os.getpid() and _is_child(int(p)))
+
+
+def _is_child(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return int(f.read().rsplit(")", 1)[1].split()[1]) == os.getpid()
+    except (OSError, ValueError, IndexError):
+        return False
