@@ -1,11 +1,13 @@
 // The paper's Section 4 at laptop scale: a polydisperse packing in a box of
 // six frictionless walls, brought to 50 kPa unbonded, cemented with the
 // Section 3 procedure at a target bond content, compressed to the confining
-// stress and sheared in triaxial compression at constant lateral stress.
+// stress and sheared in triaxial compression at constant lateral stress;
+// or (--test unconfined, Fig. 17) unloaded to a 1 kPa seating stress and
+// compressed axially while the lateral walls retreat from it (the sample stands free).
 //
 // cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] ... (--help lists them all)
 //
-// Writes DIR/triaxial_<content>.csv (axial strain, q, volumetric strain,
+// Writes DIR/triaxial_<content>.csv (unconfined_<content>.csv) (axial strain, q, volumetric strain,
 // broken bond fraction, the energy budget of the shear stage) and
 // DIR/breakage_<content>.csv (mode, fn, fs2, fr2, ft2, strain, released
 // energy) and prints the peak deviator stress and the energy balance of each
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -40,6 +43,7 @@ struct Options {
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
   double time_step_fraction = 0.2;  // of the smallest critical time step
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
+  std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
   std::string out = ".";
 };
 
@@ -48,7 +52,8 @@ bool parse(int argc, char** argv, Options& o) {
   cli::OptionParser p("cemented_triaxial",
                       "Section 4 of the paper at laptop scale: a packing in six frictionless walls, cemented at each "
                       "bond content,\ncompressed to the confining stress and sheared in drained triaxial "
-                      "compression. Writes DIR/triaxial_<content>.csv\nand DIR/breakage_<content>.csv, prints the "
+                      "compression (or unconfined compression). Writes DIR/triaxial_<content>.csv\n(unconfined_<content>.csv) "
+                      "and DIR/breakage_<content>.csv, prints the "
                       "peak deviator stress of each content.");
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
@@ -68,6 +73,12 @@ bool parse(int argc, char** argv, Options& o) {
             "time step of the compression and shear stages as a fraction of the critical one (the loading rate "
             "is --strain over --shear-steps steps)",
             cli::open_closed(0, 1))
+      .choice("--test", o.test,
+              "triaxial: drained, lateral walls servoed to --confining; unconfined (Fig. 17): after cementation "
+              "at 50 kPa the walls are unloaded to 1 kPa, then the lateral walls retreat (at twice the axial "
+              "strain rate, faster where the sample pushes them) and the sample stands free (writes "
+              "DIR/unconfined_<content>.csv, volumetric strain nan)",
+              {"triaxial", "unconfined"})
       .choice("--chi-c-signs", o.chi_c_signs,
               "signs of C2 and C3 in Eq. 10a: printed, exp(C2 m) n^C3, or negative, exp(-C2 m) n^-C3",
               {"printed", "negative"})
@@ -79,6 +90,8 @@ bool parse(int argc, char** argv, Options& o) {
 
 using dem::pi;
 constexpr double density = 2650, density_scaling = 1e3;  // quasi-static: masses scaled up (documented)
+// Unconfined compression: the stress every wall is unloaded to after cementation, before the axial loading.
+constexpr double unconfined_seating = 1e3;
 
 dem::Law make_law(const Options& o, double friction) {
   const bondlaw::ParticleParameters<double> particle({.friction = friction});
@@ -137,19 +150,28 @@ Curve run_content(Simulation s, const Options& o, double content) {
   }
   s.reset_profile();
   s.dt = o.time_step_fraction * s.critical_time_step();
-  consolidate(s, o.confining, 60000);
+  const bool unconfined = o.test == "unconfined";
+  const double lateral = unconfined ? 0.0 : o.confining;  // unconfined: the lateral walls push on nothing
+  consolidate(s, unconfined ? unconfined_seating : o.confining, 60000);
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
-  cli::OutputFile curve(o.out + "/triaxial_" + tag + ".csv");
+  cli::OutputFile curve(o.out + "/" + o.test + "_" + tag + ".csv");
   curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
               "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual\n");
   const long progress_every = std::max(1L, o.shear_steps / 5);
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i <= o.shear_steps; ++i) {
-    dem::servo(s, 0, o.confining);
-    dem::servo(s, 1, o.confining);
+    dem::servo(s, 0, lateral);
+    dem::servo(s, 1, lateral);
+    if (unconfined) {  // the lateral walls retreat at twice the axial rate at least: the sample stands free
+      const V width = s.high - s.low;
+      s.wall_velocity_low.x = std::min(s.wall_velocity_low.x, -rate * width.x);
+      s.wall_velocity_high.x = std::max(s.wall_velocity_high.x, rate * width.x);
+      s.wall_velocity_low.y = std::min(s.wall_velocity_low.y, -rate * width.y);
+      s.wall_velocity_high.y = std::max(s.wall_velocity_high.y, rate * width.y);
+    }
     const double H = s.high.z - s.low.z;
     s.wall_velocity_low.z = 0.5 * rate * H;
     s.wall_velocity_high.z = -0.5 * rate * H;
@@ -160,7 +182,8 @@ Curve run_content(Simulation s, const Options& o, double content) {
     if (row) {
       const double ea = (H0 - (s.high.z - s.low.z)) / H0;
       const double q = s.wall_stress(2) - 0.5 * (s.wall_stress(0) + s.wall_stress(1));
-      const double ev = (V0 - s.volume()) / V0;
+      // Unconfined: the walls no longer bound the sample, so its volume is not measured (nan).
+      const double ev = unconfined ? std::numeric_limits<double>::quiet_NaN() : (V0 - s.volume()) / V0;
       const double broken = s.bonds.empty() ? 0.0 : 1.0 - double(s.intact_bonds()) / double(bonds0);
       const dem::EnergyBudget e = s.energy();
       curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e\n", ea, q / 1e3, ev, broken,
@@ -199,8 +222,13 @@ Curve run_content(Simulation s, const Options& o, double content) {
 int run(const Options& o) {
   cli::require_writable_directory(o.out);
   std::mt19937_64 rng(o.seed);
-  std::printf("cemented_triaxial: %ld spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
-              o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
+  if (o.test == "unconfined")
+    std::printf("cemented_triaxial: %ld spheres, unconfined compression, Eb/Ep = %g, sigma_c = %g MPa, "
+                "sigma_t = %g MPa\n",
+                o.spheres, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
+  else
+    std::printf("cemented_triaxial: %ld spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
+                o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
   Simulation s = dem::loose_packing(make_law(o, 0.1), int(o.spheres), density_scaling * density, rng);
   s.dt = 0.2 * s.critical_time_step();
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else

@@ -99,3 +99,35 @@ TEST_CASE("results do not depend on the number of OpenMP threads") {
     CHECK(sa.str() == sb.str());  // identical: loads are summed in contact order
   }
 }
+
+TEST_CASE("unconfined compression (Fig. 17): the cemented sample stands, the uncemented one has ~no strength") {
+  const std::string out = "unconfined_test_output";
+  std::system(("mkdir -p " + out).c_str());
+  const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) +
+                              " --spheres 150 --contents 0,1 --test unconfined --shear-steps 8000 --strain 0.03 --out " +
+                              out;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  REQUIRE(pipe);
+  std::map<int, double> peak, stiffness;
+  char line[1024];
+  while (std::fgets(line, sizeof line, pipe.get())) {
+    double content, q, k, residual;
+    if (std::sscanf(line, "%lf,%lf,%lf,%lf", &content, &q, &k, &residual) == 4) {
+      peak[int(content)] = q;
+      stiffness[int(content)] = k;
+    }
+  }
+  REQUIRE(pclose(pipe.release()) == 0);
+  REQUIRE(peak.size() == 2);
+  MESSAGE("unconfined peak q: uncemented " << peak[0] << " kPa, 1 % " << peak[1] << " kPa");
+  CHECK(peak[1] > 100);             // the UCS of the cemented sample: hundreds of kPa
+  CHECK(peak[0] < 0.1 * peak[1]);   // no cohesion without cement: the seating stress and inertia only
+  CHECK(stiffness[1] > 5 * stiffness[0]);
+  // The lateral walls do not confine: the volume is not measured (nan in the curve).
+  std::ifstream curve(out + "/unconfined_10.csv");
+  std::string header, first;
+  std::getline(curve, header);
+  std::getline(curve, first);
+  CHECK(header.rfind("axial_strain,q_kPa,volumetric_strain", 0) == 0);
+  CHECK(first.find(",nan,") != std::string::npos);
+}

@@ -113,7 +113,7 @@ def bonded_pair(**options):
     return result
 
 
-def triaxial(out=None, progress=True, **options):
+def triaxial(out=None, progress=True, test="triaxial", **options):
     """Drained triaxial tests of the reference integrator
     (examples/cemented_triaxial): options as its command line (spheres=500,
     contents=[0, 1, 3], confining=1e5, sigma_t=7e6, ...). Returns {content:
@@ -121,14 +121,23 @@ def triaxial(out=None, progress=True, **options):
     contents = options.get("contents", [0, 1, 3])
     with tempfile.TemporaryDirectory() as scratch:
         directory = out or scratch
-        lines = run("cemented_triaxial", {**options, "out": directory}, total=None, progress=progress,
-                    description="cemented_triaxial")
+        lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=None,
+                    progress=progress, description=f"cemented_triaxial --test {test}")
         result = {"log": lines}
         for content in contents:
             tag = str(int(round(float(content) * 10)))
-            entry = {"curve": read_csv(os.path.join(directory, f"triaxial_{tag}.csv"))}
+            entry = {"curve": read_csv(os.path.join(directory, f"{test}_{tag}.csv"))}
             breakage = os.path.join(directory, f"breakage_{tag}.csv")
             if os.path.exists(breakage):
                 entry["breakage"] = read_csv(breakage)
+            entry["peak_q_kPa"] = float(np.nanmax(entry["curve"]["q_kPa"]))
             result[float(content)] = entry
     return result
+
+
+def unconfined(out=None, progress=True, **options):
+    """Unconfined compression (Fig. 17) of the reference integrator: cemented
+    at 50 kPa, unloaded, compressed axially with the lateral walls withdrawn.
+    Options and result as triaxial (confining unused); "peak_q_kPa" is the
+    unconfined compressive strength of each content."""
+    return triaxial(out=out, progress=progress, test="unconfined", **options)

@@ -111,6 +111,10 @@ def test_triaxial_from_python_and_ctrl_c_stops_it():
     curve = result[1.0]["curve"]
     assert curve["q_kPa"].max() > 0 and len(curve["axial_strain"]) > 3
     assert "breakage" in result[1.0]
+    assert result[1.0]["peak_q_kPa"] == curve["q_kPa"].max()
+    ucs = bondlaw.examples.unconfined(spheres=40, contents=[0, 1], shear_steps=1000, strain=0.01, progress=False)
+    assert np.isnan(ucs[1.0]["curve"]["volumetric_strain"]).all()  # the walls do not bound the sample
+    assert ucs[1.0]["peak_q_kPa"] > 3 * ucs[0.0]["peak_q_kPa"]
     # Ctrl-C during a long run: the program is stopped, KeyboardInterrupt reaches the caller.
     timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
