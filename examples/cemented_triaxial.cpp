@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,7 @@
 #include "cli/output.hpp"
 #include "dem/dem.hpp"
 #include "dem/sample.hpp"
+#include "dem/snapshot.hpp"
 
 namespace {
 
@@ -44,6 +46,7 @@ struct Options {
   double time_step_fraction = 0.2;  // of the smallest critical time step
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
   std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
+  std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
   std::string out = ".";
 };
 
@@ -79,6 +82,10 @@ bool parse(int argc, char** argv, Options& o) {
               "strain rate, faster where the sample pushes them) and the sample stands free (writes "
               "DIR/unconfined_<content>.csv, volumetric strain nan)",
               {"triaxial", "unconfined"})
+      .real_list("--snapshots", o.snapshots, "%",
+                 "axial strains at which to write DIR/<test>_<content>_at_<strain>pct_{spheres,bonds}.vtp "
+                 "(ParaView) and the sizes of the clusters joined by intact bonds to DIR/clusters_<content>.csv",
+                 cli::closed(0, 100))
       .choice("--chi-c-signs", o.chi_c_signs,
               "signs of C2 and C3 in Eq. 10a: printed, exp(C2 m) n^C3, or negative, exp(-C2 m) n^-C3",
               {"printed", "negative"})
@@ -160,6 +167,13 @@ Curve run_content(Simulation s, const Options& o, double content) {
   curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
               "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual\n");
   const long progress_every = std::max(1L, o.shear_steps / 5);
+  std::vector<double> snapshots = o.snapshots;  // still to write, in increasing strain
+  std::sort(snapshots.begin(), snapshots.end());
+  std::unique_ptr<cli::OutputFile> clusters;
+  if (!snapshots.empty()) {
+    clusters = std::make_unique<cli::OutputFile>(o.out + "/clusters_" + tag + ".csv");
+    clusters->print("axial_strain_percent,cluster_size,clusters\n");
+  }
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i <= o.shear_steps; ++i) {
@@ -189,6 +203,14 @@ Curve run_content(Simulation s, const Options& o, double content) {
       curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e\n", ea, q / 1e3, ev, broken,
                   e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
                   e.residual());
+      while (!snapshots.empty() && 100 * ea >= snapshots.front()) {  // Fig. 11: clusters; pictures of the bonds
+        const std::vector<int> cluster = dem::bond_clusters(s);
+        for (const auto& [size, count] : dem::cluster_size_histogram(cluster))
+          clusters->print("%g,%zu,%zu\n", snapshots.front(), size, count);
+        dem::write_vtk(o.out + "/" + o.test + "_" + tag + "_at_" + cli::format_number(snapshots.front()) + "pct", s,
+                       cluster);
+        snapshots.erase(snapshots.begin());
+      }
       c.peak_q = std::max(c.peak_q, q);
       if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
       c.residual_q = q;
@@ -200,6 +222,7 @@ Curve run_content(Simulation s, const Options& o, double content) {
     }
   }
   curve.close();
+  if (clusters) clusters->close();
   const dem::EnergyBudget e = s.energy();
   std::printf("  energy: boundary=%.6e elastic=%.6e sliding=%.6e rolling=%.6e twisting=%.6e damping=%.6e kinetic=%.6e "
               "released=%.6e residual=%.3e\n",
