@@ -47,6 +47,7 @@ struct Options {
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
   std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
   std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
+  double unbreakable_from = 100;        // axial strain [%] from which every bond is unbreakable (Fig. 22)
   std::string out = ".";
 };
 
@@ -86,6 +87,9 @@ bool parse(int argc, char** argv, Options& o) {
                  "axial strains at which to write DIR/<test>_<content>_at_<strain>pct_{spheres,bonds}.vtp "
                  "(ParaView) and the sizes of the clusters joined by intact bonds to DIR/clusters_<content>.csv",
                  cli::closed(0, 100))
+      .real("--unbreakable-from", o.unbreakable_from, "%",
+            "axial strain of the shear stage from which no bond breaks any more (Fig. 22); 100: never",
+            cli::closed(0, 100))
       .choice("--chi-c-signs", o.chi_c_signs,
               "signs of C2 and C3 in Eq. 10a: printed, exp(C2 m) n^C3, or negative, exp(-C2 m) n^-C3",
               {"printed", "negative"})
@@ -137,7 +141,7 @@ double cement(Simulation& s, const bondlaw::CementationParameters<double>& c) {
 }
 
 struct Curve {
-  double peak_q = 0, initial_stiffness = 0, residual_q = 0;
+  double peak_q = 0, p_at_peak = 0, initial_stiffness = 0, residual_q = 0;
 };
 
 Curve run_content(Simulation s, const Options& o, double content) {
@@ -164,15 +168,21 @@ Curve run_content(Simulation s, const Options& o, double content) {
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
   cli::OutputFile curve(o.out + "/" + o.test + "_" + tag + ".csv");
+  // breakage_rate: d(broken fraction)/d(axial strain), dilation_rate: -d(volumetric)/d(axial strain), both
+  // over the rows (Figs. 20, 21).
   curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
-              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual\n");
+              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual,breakage_rate,dilation_rate\n");
+  double last_ea = 0, last_ev = 0, last_broken = 0;
+  bool made_unbreakable = false;
   const long progress_every = std::max(1L, o.shear_steps / 5);
   std::vector<double> snapshots = o.snapshots;  // still to write, in increasing strain
   std::sort(snapshots.begin(), snapshots.end());
-  std::unique_ptr<cli::OutputFile> clusters;
+  std::unique_ptr<cli::OutputFile> clusters, sizes;
   if (!snapshots.empty()) {
     clusters = std::make_unique<cli::OutputFile>(o.out + "/clusters_" + tag + ".csv");
     clusters->print("axial_strain_percent,cluster_size,clusters\n");
+    sizes = std::make_unique<cli::OutputFile>(o.out + "/bond_sizes_" + tag + ".csv");  // Fig. 15c
+    sizes->print("axial_strain_percent,beta_b\n");
   }
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
@@ -190,6 +200,11 @@ Curve run_content(Simulation s, const Options& o, double content) {
     s.wall_velocity_low.z = 0.5 * rate * H;
     s.wall_velocity_high.z = -0.5 * rate * H;
     s.axial_strain_now = (H0 - H) / H0;
+    if (!made_unbreakable && 100 * s.axial_strain_now >= o.unbreakable_from) {  // Fig. 22's experiment
+      for (auto& bond : s.bonds) bond.breakable = false;
+      made_unbreakable = true;
+      std::printf("    every bond unbreakable from %.2f %% strain\n", 100 * s.axial_strain_now);
+    }
     const bool row = i % 200 == 0 || i == o.shear_steps;
     s.step(row);  // row: the energies held are measured too
     if (i == 0) s.start_energy_budget();
@@ -200,18 +215,26 @@ Curve run_content(Simulation s, const Options& o, double content) {
       const double ev = unconfined ? std::numeric_limits<double>::quiet_NaN() : (V0 - s.volume()) / V0;
       const double broken = s.bonds.empty() ? 0.0 : 1.0 - double(s.intact_bonds()) / double(bonds0);
       const dem::EnergyBudget e = s.energy();
-      curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e\n", ea, q / 1e3, ev, broken,
-                  e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
-                  e.residual());
+      const double dea = i > 0 ? ea - last_ea : 0.0;  // the first row: no rate yet
+      const double breakage_rate = dea > 0 ? (broken - last_broken) / dea : 0.0;
+      const double dilation_rate = dea > 0 ? -(ev - last_ev) / dea : (unconfined ? ev : 0.0);  // nan unconfined
+      last_ea = ea, last_ev = ev, last_broken = broken;
+      curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e,%.5g,%.5g\n", ea, q / 1e3, ev,
+                  broken, e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic,
+                  e.released, e.residual(), breakage_rate, dilation_rate);
       while (!snapshots.empty() && 100 * ea >= snapshots.front()) {  // Fig. 11: clusters; pictures of the bonds
         const std::vector<int> cluster = dem::bond_clusters(s);
         for (const auto& [size, count] : dem::cluster_size_histogram(cluster))
           clusters->print("%g,%zu,%zu\n", snapshots.front(), size, count);
         dem::write_vtk(o.out + "/" + o.test + "_" + tag + "_at_" + cli::format_number(snapshots.front()) + "pct", s,
                        cluster);
+        for (const double beta_b : dem::intact_bond_size_ratios(s)) sizes->print("%g,%.6f\n", snapshots.front(), beta_b);
         snapshots.erase(snapshots.begin());
       }
-      c.peak_q = std::max(c.peak_q, q);
+      if (q > c.peak_q) {  // the peak and its mean stress p (Fig. 18's envelopes)
+        c.peak_q = q;
+        c.p_at_peak = (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3;
+      }
       if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
       c.residual_q = q;
     }
@@ -223,6 +246,7 @@ Curve run_content(Simulation s, const Options& o, double content) {
   }
   curve.close();
   if (clusters) clusters->close();
+  if (sizes) sizes->close();
   const dem::EnergyBudget e = s.energy();
   std::printf("  energy: boundary=%.6e elastic=%.6e sliding=%.6e rolling=%.6e twisting=%.6e damping=%.6e kinetic=%.6e "
               "released=%.6e residual=%.3e\n",
@@ -269,10 +293,11 @@ int run(const Options& o) {
   consolidate(s, 50e3, 20000);
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / dem::solid_fraction(s) - 1);
-  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa\n");
+  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa\n");
   for (double content : o.contents) {
     const Curve c = run_content(s, o, content);
-    std::printf("%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3);
+    std::printf("%.2f,%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
+                c.p_at_peak / 1e3);
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 // to coupled failures (Fig. 25). The energy budget closes to 1 %.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -130,4 +131,58 @@ TEST_CASE("unconfined compression (Fig. 17): the cemented sample stands, the unc
   std::getline(curve, first);
   CHECK(header.rfind("axial_strain,q_kPa,volumetric_strain", 0) == 0);
   CHECK(first.find(",nan,") != std::string::npos);
+}
+
+TEST_CASE("bonds made unbreakable from a strain (Fig. 22); breakage and dilation rates; bond sizes at snapshots") {
+  const std::string out = "unbreakable_test_output";
+  std::system(("mkdir -p " + out).c_str());
+  const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) +
+                              " --spheres 150 --contents 1 --shear-steps 8000 --strain 0.04 --unbreakable-from 1 "
+                              "--snapshots 0,2 --out " + out + " > /dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  std::ifstream breakage(out + "/breakage_10.csv");
+  std::string line;
+  std::getline(breakage, line);
+  int before = 0, after = 0;
+  while (std::getline(breakage, line)) {
+    const double strain = std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    (strain < 0.0101 ? before : after) += 1;
+  }
+  CHECK(before > 0);  // bonds broke before 1 %
+  CHECK(after == 0);  // and none after
+  // The curve's rate columns: the breakage rate is the slope of the broken fraction, zero after 1 %.
+  std::ifstream curve(out + "/triaxial_10.csv");
+  std::getline(curve, line);
+  CHECK(line.find(",breakage_rate,dilation_rate") != std::string::npos);
+  double previous_strain = 0, previous_broken = 0, worst = 0;
+  int rows = 0;
+  while (std::getline(curve, line)) {
+    double v[15];
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1],
+                        &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &v[11], &v[12], &v[13],
+                        &v[14]) == 15);
+    if (rows > 0) {
+      const double slope = (v[3] - previous_broken) / (v[0] - previous_strain);  // from the printed columns
+      worst = std::max(worst, std::abs(v[13] - slope) / (0.05 + 0.01 * std::abs(slope)));
+      if (previous_strain > 0.0101) CHECK(v[13] == 0);
+    }
+    previous_strain = v[0], previous_broken = v[3];
+    ++rows;
+  }
+  CHECK(rows > 30);
+  CHECK(worst < 1);  // within the printed rounding of the columns (1e-5 of the fraction over ~1e-3 of strain)
+  // beta_b of the intact bonds: within beta_0 +- w at every snapshot, fewer at 2 % than at 0 %.
+  std::ifstream sizes(out + "/bond_sizes_10.csv");
+  std::getline(sizes, line);
+  CHECK(line == "axial_strain_percent,beta_b");
+  std::map<int, int> count;
+  while (std::getline(sizes, line)) {
+    double strain, beta;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf", &strain, &beta) == 2);
+    CHECK(beta > 0.05);
+    CHECK(beta < 0.55);
+    ++count[int(strain)];
+  }
+  CHECK(count[0] > count[2]);
+  CHECK(count[2] > 0);
 }

@@ -1,6 +1,7 @@
 // Snapshots of a cemented sample for Sections 5-6: the clusters of spheres
-// joined by surviving bonds (union-find, Fig. 11), and VTK files of the
-// spheres and the bonds that ParaView (or Python's vtk) reads.
+// joined by surviving bonds (union-find, Fig. 11), the sizes of the bonds
+// that survive (Fig. 15c), and VTK files of the spheres and the bonds that
+// ParaView (or Python's vtk) reads.
 //
 // <prefix>_spheres.vtp: one vertex per sphere: radius, velocity, cluster (0 the largest).
 // <prefix>_bonds.vtp:   one line per bond formed (intact or broken) between
@@ -64,6 +65,16 @@ inline std::vector<std::pair<std::size_t, std::size_t>> cluster_size_histogram(c
     ++histogram.back().second;
   }
   return histogram;
+}
+
+// beta_b = Db/Ds of every intact bond (Fig. 15c: which sizes survive), in pair order.
+inline std::vector<double> intact_bond_size_ratios(const Simulation& s) {
+  std::vector<double> out;
+  for (const Pair& p : s.pairs)
+    if (p.bond >= 0 && p.state.bond != bondlaw::BondKind::none)
+      out.push_back(s.bonds[std::size_t(p.bond)].radius /
+                    bondlaw::harmonic_mean_radius(s.spheres[p.i].radius, s.spheres[p.j].radius));
+  return out;
 }
 
 namespace detail {

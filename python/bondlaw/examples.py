@@ -116,8 +116,9 @@ def bonded_pair(**options):
 def triaxial(out=None, progress=True, test="triaxial", **options):
     """Drained triaxial tests of the reference integrator
     (examples/cemented_triaxial): options as its command line (spheres=500,
-    contents=[0, 1, 3], confining=1e5, sigma_t=7e6, ...). Returns {content:
-    {"curve": {column: array}, "breakage": {column: array}}} and "log"."""
+    contents=[0, 1, 3], confining=1e5, sigma_t=7e6, snapshots=[1, 5], ...).
+    Returns {content: {"curve": {column: array}, "breakage": {column: array},
+    "peak_q_kPa": float, and with snapshots "clusters", "bond_sizes"}} and "log"."""
     contents = options.get("contents", [0, 1, 3])
     with tempfile.TemporaryDirectory() as scratch:
         directory = out or scratch
@@ -127,9 +128,10 @@ def triaxial(out=None, progress=True, test="triaxial", **options):
         for content in contents:
             tag = str(int(round(float(content) * 10)))
             entry = {"curve": read_csv(os.path.join(directory, f"{test}_{tag}.csv"))}
-            breakage = os.path.join(directory, f"breakage_{tag}.csv")
-            if os.path.exists(breakage):
-                entry["breakage"] = read_csv(breakage)
+            for key, name in (("breakage", "breakage"), ("clusters", "clusters"), ("bond_sizes", "bond_sizes")):
+                path = os.path.join(directory, f"{name}_{tag}.csv")  # clusters, bond_sizes: with snapshots=[...]
+                if os.path.exists(path):
+                    entry[key] = read_csv(path)
             entry["peak_q_kPa"] = float(np.nanmax(entry["curve"]["q_kPa"]))
             result[float(content)] = entry
     return result
