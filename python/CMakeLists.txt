@@ -20,8 +20,10 @@ if(bondlaw_numpy_missing)
 endif()
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/bondlaw)
-pybind11_add_module(bondlaw_python_core module.cpp)
-set_target_properties(bondlaw_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+# No LTO (pybind11's default in Release: a serial link of minutes on small machines, nothing gained here).
+pybind11_add_module(bondlaw_python_core NO_EXTRAS module.cpp)
+set_target_properties(bondlaw_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${package_dir}
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(bondlaw_python_core PRIVATE bondlaw::bondlaw)
 # The library's recommended flags (sqrt without errno: the batched pass vectorizes); warnings as the project's.
 target_compile_options(bondlaw_python_core PRIVATE -fno-math-errno -Wall -Wextra

@@ -591,11 +591,10 @@ void def_law(py::module_& m) {
 
 template <class T>
 void def_cementation(py::module_& m) {
-  const auto pairs_from = [](const py::array_t<std::uint64_t, py::array::forcecast>& sphere1,
-                             const py::array_t<std::uint64_t, py::array::forcecast>& sphere2,
-                             const py::array_t<T, py::array::forcecast>& radius1,
-                             const py::array_t<T, py::array::forcecast>& radius2,
-                             const py::array_t<T, py::array::forcecast>& gap) {
+  using Ids = py::array_t<std::uint64_t, py::array::forcecast>;
+  using Numbers = py::array_t<T, py::array::forcecast>;
+  const auto pairs_from = [](const Ids& sphere1, const Ids& sphere2, const Numbers& radius1, const Numbers& radius2,
+                             const Numbers& gap) {
     const auto n = std::size_t(sphere1.size());
     if (std::size_t(sphere2.size()) != n || std::size_t(radius1.size()) != n || std::size_t(radius2.size()) != n ||
         std::size_t(gap.size()) != n)
@@ -607,11 +606,8 @@ void def_cementation(py::module_& m) {
   };
   m.def(
       "cement_pairs",
-      [pairs_from](const py::array_t<std::uint64_t, py::array::forcecast>& sphere1,
-                   const py::array_t<std::uint64_t, py::array::forcecast>& sphere2,
-                   const py::array_t<T, py::array::forcecast>& radius1,
-                   const py::array_t<T, py::array::forcecast>& radius2, const py::array_t<T, py::array::forcecast>& gap,
-                   T beta_0, T w, T m0, T defects, std::uint64_t seed) {
+      [pairs_from](const Ids& sphere1, const Ids& sphere2, const Numbers& radius1, const Numbers& radius2,
+                   const Numbers& gap, T beta_0, T w, T m0, T defects, std::uint64_t seed) {
         const bondlaw::CementationParameters<T> c({beta_0, w, m0, defects, seed});
         const auto pairs = pairs_from(sphere1, sphere2, radius1, radius2, gap);
         py::array_t<bool> bonded(py::ssize_t(pairs.size()));
@@ -632,11 +628,9 @@ void def_cementation(py::module_& m) {
       "Section 3 (cementation.hpp): which candidate pairs get a bond and its Db, Hb, volume");
   m.def(
       "beta0_for_content",
-      [pairs_from](T content, const py::array_t<std::uint64_t, py::array::forcecast>& sphere1,
-                   const py::array_t<std::uint64_t, py::array::forcecast>& sphere2,
-                   const py::array_t<T, py::array::forcecast>& radius1,
-                   const py::array_t<T, py::array::forcecast>& radius2, const py::array_t<T, py::array::forcecast>& gap,
-                   T solids_volume, T w, T m0, T defects, std::uint64_t seed) {
+      [pairs_from](T content, const Ids& sphere1, const Ids& sphere2, const Numbers& radius1,
+                   const Numbers& radius2, const Numbers& gap, T solids_volume, T w, T m0, T defects,
+                   std::uint64_t seed) {
         typename bondlaw::CementationParameters<T>::Values v{T(0.29), w, m0, defects, seed};
         return bondlaw::bond_size_for_content(content, v, pairs_from(sphere1, sphere2, radius1, radius2, gap),
                                               solids_volume);

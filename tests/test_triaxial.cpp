@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <string>
 
@@ -18,21 +17,33 @@
 #error "CEMENTED_TRIAXIAL_EXE must name the cemented_triaxial executable"
 #endif
 
-TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statistics as in Figs. 23 and 25") {
-  const std::string out = "triaxial_test_output";
-  std::system(("mkdir -p " + out).c_str());
-  const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 300 --shear-steps 20000 --out " + out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+// Runs `command`, reads its summary lines (content, peak q, initial
+// stiffness, ...) into peak and stiffness by content, passes every line to
+// `each`; returns the program's status.
+template <class Each>
+int run_summary(const std::string& command, std::map<int, double>& peak, std::map<int, double>& stiffness,
+                Each&& each) {
+  FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe);
-  std::map<int, double> peak, stiffness;
-  int balances = 0;
   char line[1024];
-  while (std::fgets(line, sizeof line, pipe.get())) {
+  while (std::fgets(line, sizeof line, pipe)) {
     double content, q, k, residual;
     if (std::sscanf(line, "%lf,%lf,%lf,%lf", &content, &q, &k, &residual) == 4) {
       peak[int(content)] = q;
       stiffness[int(content)] = k;
     }
+    each(line);
+  }
+  return pclose(pipe);
+}
+
+TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statistics as in Figs. 23 and 25") {
+  const std::string out = "triaxial_test_output";
+  std::system(("mkdir -p " + out).c_str());
+  std::map<int, double> peak, stiffness;
+  int balances = 0;
+  const int status = run_summary(std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 300 --shear-steps 20000 --out " + out,
+                                 peak, stiffness, [&](const char* line) {
     // The energy budget of the shear stage: the walls' work, accounted for to 1 %.
     double e[9];
     if (std::sscanf(line,
@@ -48,7 +59,8 @@ TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statisti
       const double accounted = e[1] + e[2] + e[3] + e[4] + e[5] + e[6] + e[7];
       CHECK(std::abs((e[0] - accounted) / e[0] - e[8]) < 1e-5);  // the printed residual is the imbalance
     }
-  }
+  });
+  REQUIRE(status == 0);
   REQUIRE(peak.size() == 3);
   CHECK(balances == 3);
   CHECK(peak[0] < peak[1]);
@@ -104,21 +116,11 @@ TEST_CASE("results do not depend on the number of OpenMP threads") {
 TEST_CASE("unconfined compression (Fig. 17): the cemented sample stands, the uncemented one has ~no strength") {
   const std::string out = "unconfined_test_output";
   std::system(("mkdir -p " + out).c_str());
-  const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) +
-                              " --spheres 150 --contents 0,1 --test unconfined --shear-steps 8000 --strain 0.03 --out " +
-                              out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  REQUIRE(pipe);
   std::map<int, double> peak, stiffness;
-  char line[1024];
-  while (std::fgets(line, sizeof line, pipe.get())) {
-    double content, q, k, residual;
-    if (std::sscanf(line, "%lf,%lf,%lf,%lf", &content, &q, &k, &residual) == 4) {
-      peak[int(content)] = q;
-      stiffness[int(content)] = k;
-    }
-  }
-  REQUIRE(pclose(pipe.release()) == 0);
+  const int status = run_summary(std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 150 --contents 0,1 --test "
+                                 "unconfined --shear-steps 8000 --strain 0.03 --out " + out,
+                                 peak, stiffness, [](const char*) {});
+  REQUIRE(status == 0);
   REQUIRE(peak.size() == 2);
   MESSAGE("unconfined peak q: uncemented " << peak[0] << " kPa, 1 % " << peak[1] << " kPa");
   CHECK(peak[1] > 100);             // the UCS of the cemented sample: hundreds of kPa

@@ -118,17 +118,22 @@ def test_batched_step_equals_the_scalar_step_bit_for_bit():
     assert len(broken_batched) >= 5  # breakage (pass 2) exercised
 
 
-def test_no_copy_the_callers_arrays_are_stepped():
-    law = bondlaw.ContactLaw()
-    n = 10
+def bonded_batch(law, n):
+    """n parallel bonds along z, formed unloaded, with their kinematics and loads columns."""
     contacts = bondlaw.Contacts(n)
     bond = law.make_bond(R, R, 0.29 * 2 * R, 0.0)
     contacts.set(slice(None), law.form_bond(bondlaw.State(), bond, 0.0), bond)
     k = bondlaw.KinematicsColumns(n, dt=1e-8)
     k.normal[2] = 1
     k.radius1[:] = k.radius2[:] = R
+    return contacts, k, bondlaw.LoadColumns(n)
+
+
+def test_no_copy_the_callers_arrays_are_stepped():
+    law = bondlaw.ContactLaw()
+    n = 10
+    contacts, k, loads = bonded_batch(law, n)
     k.contact_velocity[0] = 1e-3
-    loads = bondlaw.LoadColumns(n)
     held = contacts.state.bond_shear_force  # the array the user holds
     address = held.ctypes.data
     law.step_batch(contacts, k, loads)
@@ -152,14 +157,7 @@ def test_no_copy_the_callers_arrays_are_stepped():
 
 def test_breakage_events_as_a_structured_array():
     law = bondlaw.ContactLaw()
-    n = 4
-    contacts = bondlaw.Contacts(n)
-    bond = law.make_bond(R, R, 0.29 * 2 * R, 0.0)
-    contacts.set(slice(None), law.form_bond(bondlaw.State(), bond, 0.0), bond)
-    k = bondlaw.KinematicsColumns(n, dt=1e-8)
-    k.normal[2] = 1
-    k.radius1[:] = k.radius2[:] = R
-    loads = bondlaw.LoadColumns(n)
+    contacts, k, loads = bonded_batch(law, 4)
     k.overlap[:] = [-1e-12, -1e-6, -1e-12, -1e-6]  # contacts 1 and 3 pulled far beyond their strength
     events = law.step_batch(contacts, k, loads)
     assert events.dtype == bondlaw.EVENT_DTYPE
