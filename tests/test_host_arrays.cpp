@@ -136,6 +136,15 @@ TEST_CASE_TEMPLATE("kinematics from AoS records, interleaved triples and SoA col
     for (std::size_t c = 0; c < n; ++c) differing += !same_bits(k->get(c), s.expected(c, dt));
     CHECK(differing == 0);
   }
+  // No records at all (an empty vector's data()): null views, and nothing to build.
+  const std::vector<SphereRecord<T>> none;
+  const auto empty = bondlaw::record_vectors(none.data(), &SphereRecord<T>::x);
+  CHECK(empty.component[0] == nullptr);
+  CHECK(bondlaw::record_scalars(none.data(), &SphereRecord<T>::radius).value == nullptr);
+  bondlaw::KinematicsArrays<T> nothing;
+  bondlaw::build_kinematics(nothing, bondlaw::SphereArrays<T>{empty, empty, empty, {}}, s.sphere1.data(),
+                            s.sphere2.data(), 0, dt);
+  CHECK(nothing.size() == 0);
   // The next step's kinematics replace the batch's dt (it is one per step).
   bondlaw::build_kinematics(from_triples, triples, s.sphere1.data(), s.sphere2.data(), n, T(2) * dt);
   CHECK(from_triples.dt == T(2) * dt);

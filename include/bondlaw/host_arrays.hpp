@@ -103,6 +103,7 @@ auto record_vectors(Record* records, Member std::remove_const_t<Record>::*member
   using Scalar = typename detail::VectorScalar<Member>::type;
   static_assert(sizeof(Member) == 3 * sizeof(Scalar), "the member must hold exactly three scalars");
   using P = std::conditional_t<std::is_const_v<Record>, const Scalar, Scalar>;
+  if (!records) return StridedVectors<P>{{}, detail::record_stride<Scalar, Record>()};  // no records (an empty vector)
   P* x = reinterpret_cast<P*>(&(records->*member));
   return StridedVectors<P>{{x, x + 1, x + 2}, detail::record_stride<Scalar, Record>()};
 }
@@ -112,7 +113,7 @@ auto record_vectors(Record* records, Member std::remove_const_t<Record>::*member
 template <class Record, class Member>
 auto record_scalars(Record* records, Member std::remove_const_t<Record>::*member) noexcept {
   using P = std::conditional_t<std::is_const_v<Record>, const Member, Member>;
-  return StridedScalars<P>{&(records->*member), detail::record_stride<Member, Record>()};
+  return StridedScalars<P>{records ? &(records->*member) : nullptr, detail::record_stride<Member, Record>()};
 }
 
 // What the kinematics read of each sphere.
