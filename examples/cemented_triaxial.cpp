@@ -40,6 +40,7 @@ struct Options {
   std::vector<double> contents{0, 1, 3};  // bond volume content Vb/Vs [%]
   double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
   double defects = 0;  // fraction of eligible pairs left unbonded (Section 5, Fig. 19b)
+  double axial_strain = 0;  // > 0: the shear stage to this (H0 - H)/H0 [%] at a constant wall speed, not --strain
   unsigned seed = 1;
   long shear_steps = 40000;
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
@@ -72,6 +73,10 @@ bool parse(int argc, char** argv, Options& o) {
       .integer("--seed", o.seed, "", "random seed of the packing and the bond sizes", 0U, 4294967295U)
       .real("--strain", o.strain, "", "axial strain of the shear stage (ln of the height ratio)",
             cli::open_closed(0, 0.9))
+      .real("--axial-strain", o.axial_strain, "%",
+            "axial strain of the shear stage as the paper's axes, (H0 - H)/H0, at a constant wall speed "
+            "(0: --strain instead)",
+            cli::closed_open(0, 90))
       .integer("--shear-steps", o.shear_steps, "", "time steps of the shear stage", 1L, 1000000000L)
       .real("--time-step-fraction", o.time_step_fraction, "",
             "time step of the compression and shear stages as a fraction of the critical one (the loading rate "
@@ -166,7 +171,9 @@ Curve run_content(Simulation s, const Options& o, double content) {
   consolidate(s, unconfined ? unconfined_seating : o.confining, 60000);
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
-  const double rate = o.strain / (double(o.shear_steps) * s.dt);  // axial strain per second
+  // Axial strain per second: logarithmic (--strain, the walls slow down with H) or engineering (--axial-strain).
+  const bool engineering = o.axial_strain > 0;
+  const double rate = (engineering ? o.axial_strain / 100 : o.strain) / (double(o.shear_steps) * s.dt);
   cli::OutputFile curve(o.out + "/" + o.test + "_" + tag + ".csv");
   // breakage_rate: d(broken fraction)/d(axial strain), dilation_rate: -d(volumetric)/d(axial strain), both
   // over the rows (Figs. 20, 21).
@@ -197,8 +204,8 @@ Curve run_content(Simulation s, const Options& o, double content) {
       s.wall_velocity_high.y = std::max(s.wall_velocity_high.y, rate * width.y);
     }
     const double H = s.high.z - s.low.z;
-    s.wall_velocity_low.z = 0.5 * rate * H;
-    s.wall_velocity_high.z = -0.5 * rate * H;
+    s.wall_velocity_low.z = 0.5 * rate * (engineering ? H0 : H);
+    s.wall_velocity_high.z = -0.5 * rate * (engineering ? H0 : H);
     s.axial_strain_now = (H0 - H) / H0;
     if (!made_unbreakable && 100 * s.axial_strain_now >= o.unbreakable_from) {  // Fig. 22's experiment
       for (auto& bond : s.bonds) bond.breakable = false;

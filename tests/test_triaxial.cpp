@@ -188,3 +188,14 @@ TEST_CASE("bonds made unbreakable from a strain (Fig. 22); breakage and dilation
   CHECK(count[0] > count[2]);
   CHECK(count[2] > 0);
 }
+
+TEST_CASE("--axial-strain: the shear stage ends at (H0 - H)/H0 = the given %, as the paper's axes") {
+  const std::string out = "axial_strain_test_output";
+  std::system(("mkdir -p " + out).c_str());
+  REQUIRE(std::system((std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 60 --contents 0 --shear-steps 2000 "
+                       "--axial-strain 2.5 --out " + out + " > /dev/null").c_str()) == 0);
+  std::ifstream curve(out + "/triaxial_0.csv");
+  std::string line, last;
+  while (std::getline(curve, line)) last = line;
+  CHECK(std::stod(last.substr(0, last.find(','))) == doctest::Approx(0.025).epsilon(2e-3));
+}
