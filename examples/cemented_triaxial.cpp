@@ -301,11 +301,20 @@ int run(const Options& o) {
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / dem::solid_fraction(s) - 1);
   std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa\n");
+  // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
+  cli::OutputFile summary(o.out + "/summary.csv");
+  summary.print("test,content_percent,confining_kPa,void_ratio,spheres,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,"
+                "p_at_peak_kPa\n");
+  const double void_ratio = 1 / dem::solid_fraction(s) - 1;
   for (double content : o.contents) {
     const Curve c = run_content(s, o, content);
     std::printf("%.2f,%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
                 c.p_at_peak / 1e3);
+    summary.print("%s,%g,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f\n", o.test.c_str(), content,
+                  o.test == "unconfined" ? 0.0 : o.confining / 1e3, void_ratio, o.spheres, c.peak_q / 1e3,
+                  c.initial_stiffness / 1e6, c.residual_q / 1e3, c.p_at_peak / 1e3);
   }
+  summary.close();
   return 0;
 }
 
