@@ -74,8 +74,8 @@ def run(name, options, total=None, progress=True, description=None):
         except ImportError:
             bar = None
     lines = []
-    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                             start_new_session=True)
+    errors = tempfile.TemporaryFile(mode="w+")  # not a pipe: a chatty stderr cannot stall the child
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=errors, text=True, start_new_session=True)
     try:
         for line in child.stdout:
             lines.append(line.rstrip("\n"))
@@ -93,9 +93,10 @@ def run(name, options, total=None, progress=True, description=None):
     finally:
         if bar is not None:
             bar.close()
-    error = child.stderr.read()
-    child.stderr.close()
-    child.stdout.close()
+        child.stdout.close()
+    errors.seek(0)
+    error = errors.read()
+    errors.close()
     if child.returncode != 0:
         raise RuntimeError(f"{name} {' '.join(command[1:])}: exit status {child.returncode}: {error.strip()}")
     return lines
