@@ -32,7 +32,8 @@ int main() {
     for (int y = 0; y < side; ++y)
       for (int x = 0; x < side; ++x) {
         const bondlaw::SphereBody<double> body = bondlaw::solid_sphere(R, law.particle()->density);
-        particles.push_back({{2 * R * x, 2 * R * y, 2 * R * z}, {}, {}, {}, {}, R, body.mass, body.moment_of_inertia, z});
+        particles.push_back(
+            {{2 * R * x, 2 * R * y, 2 * R * z}, {}, {}, {}, {}, R, body.mass, body.moment_of_inertia, z});
       }
   const auto index = [](int x, int y, int z) { return (z * side + y) * side + x; };
   std::vector<Pair> pairs;

@@ -57,8 +57,8 @@ bool parse(int argc, char** argv, Options& o) {
   cli::OptionParser p("cemented_triaxial",
                       "Section 4 of the paper at laptop scale: a packing in six frictionless walls, cemented at each "
                       "bond content,\ncompressed to the confining stress and sheared in drained triaxial "
-                      "compression (or unconfined compression). Writes DIR/triaxial_<content>.csv\n(unconfined_<content>.csv) "
-                      "and DIR/breakage_<content>.csv, prints the "
+                      "compression (or unconfined compression). Writes DIR/triaxial_<content>.csv\n"
+                      "(unconfined_<content>.csv) and DIR/breakage_<content>.csv, prints the "
                       "peak deviator stress of each content.");
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
@@ -235,7 +235,8 @@ Curve run_content(Simulation s, const Options& o, double content) {
           clusters->print("%g,%zu,%zu\n", snapshots.front(), size, count);
         dem::write_vtk(o.out + "/" + o.test + "_" + tag + "_at_" + cli::format_number(snapshots.front()) + "pct", s,
                        cluster);
-        for (const double beta_b : dem::intact_bond_size_ratios(s)) sizes->print("%g,%.6f\n", snapshots.front(), beta_b);
+        for (const double beta_b : dem::intact_bond_size_ratios(s))
+          sizes->print("%g,%.6f\n", snapshots.front(), beta_b);
         snapshots.erase(snapshots.begin());
       }
       if (q > c.peak_q) {  // the peak and its mean stress p (Fig. 18's envelopes)

@@ -145,7 +145,8 @@ inline void write_vtk(const std::string& prefix, const Simulation& s, const std:
   detail::vtk_array(f, "Int32", "kind", 1, lines.size(), [&](std::size_t k) { f.print("%d\n", lines[k].kind); });
   detail::vtk_array(f, "Int32", "intact", 1, lines.size(), [&](std::size_t k) { f.print("%d\n", lines[k].intact); });
   const auto terms = [&](const char* name, auto value) {
-    detail::vtk_array(f, "Float64", name, 1, lines.size(), [&](std::size_t k) { f.print("%.6g\n", value(lines[k].failure)); });
+    detail::vtk_array(f, "Float64", name, 1, lines.size(),
+                      [&](std::size_t k) { f.print("%.6g\n", value(lines[k].failure)); });
   };
   terms("fn", [](const auto& d) { return d.fn; });
   terms("fs2", [](const auto& d) { return d.fs2; });
