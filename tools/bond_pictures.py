@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import vtk  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
+from bond_drawing import draw_bonds  # noqa: E402  (tools/bond_drawing.py)
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 
@@ -73,19 +73,8 @@ intact = vtk_to_numpy(data.GetArray("intact")).astype(bool)
 total = vtk_to_numpy(data.GetArray("sum"))
 figure = plt.figure(figsize=(10, 5))
 ax = figure.add_subplot(1, 2, 1, projection="3d")
-segments = points[lines[intact]]
-collection = Line3DCollection(segments, cmap="inferno_r", linewidths=1.5)
-collection.set_array(total[intact])
-collection.set_clim(0, 1)
-ax.add_collection3d(collection)
-ax.set_xlim(points[:, 0].min(), points[:, 0].max())
-ax.set_ylim(points[:, 1].min(), points[:, 1].max())
-ax.set_zlim(points[:, 2].min(), points[:, 2].max())
-ax.set_box_aspect(np.ptp(points, axis=0))
-ax.set_xlabel("x [mm]")
-ax.set_ylabel("y [mm]")
-ax.set_zlabel("z [mm]")
-figure.colorbar(collection, ax=ax, shrink=0.6, label="fs2 + fr2 + ft2 (1: breaks)")
+draw_bonds(figure, ax, points[lines[intact]], total[intact], points, (0, 1), "inferno_r", "fs2 + fr2 + ft2 (1: breaks)",
+           width=1.5)
 ax.set_title(f"{bond_prefix}: {intact.sum()} intact of {len(intact)} bonds")
 hist = figure.add_subplot(1, 2, 2)
 hist.hist(total[intact], bins=40, range=(0, 1))

@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
+from bond_drawing import draw_bonds  # noqa: E402  (tools/bond_drawing.py)
 
 
 def dump_rows(path):
@@ -45,19 +45,7 @@ closeness = bonds[intact][:, 7]
 
 figure = plt.figure(figsize=(11, 5))
 ax = figure.add_subplot(1, 2, 1, projection="3d")
-collection = Line3DCollection(segments, cmap="inferno", linewidths=1.0)
-collection.set_array(fn)
-collection.set_clim(0, 0.1)
-ax.add_collection3d(collection)
-every = np.array(list(position.values()))
-ax.set_xlim(every[:, 0].min(), every[:, 0].max())
-ax.set_ylim(every[:, 1].min(), every[:, 1].max())
-ax.set_zlim(every[:, 2].min(), every[:, 2].max())
-ax.set_box_aspect(np.ptp(every, axis=0))
-ax.set_xlabel("x [mm]")
-ax.set_ylabel("y [mm]")
-ax.set_zlabel("z [mm]")
-figure.colorbar(collection, ax=ax, shrink=0.6, label="fn (0: the tension limit)")
+draw_bonds(figure, ax, segments, fn, np.array(list(position.values())), (0, 0.1), "inferno", "fn (0: the tension limit)")
 ax.set_title(f"step {step}: {len(position)} spheres,\n{int(intact.sum())} intact bonds")
 hist = figure.add_subplot(1, 2, 2)
 hist.hist(fn, bins=40, range=(0, 0.2), alpha=0.7, label="fn")
