@@ -111,9 +111,16 @@ TEST_CASE("defects: that fraction of the eligible pairs is left unbonded, indepe
   for (const auto& p : pairs) {
     const auto a = bondlaw::cement_pair(all, p), b = bondlaw::cement_pair(some, p);
     REQUIRE(a.bonded);
+    CHECK_FALSE(a.defect);
     CHECK(a.beta_b == b.beta_b);
+    CHECK(b.defect == !b.bonded);  // every pair is eligible here: unbonded means a defect
     kept += b.bonded;
   }
+  // A pair beyond m0 is neither bonded nor a defect.
+  const auto far = bondlaw::cement_pair(CementationParameters<double>({.m0 = 0.1, .defects = 0.9}),
+                                        {1, 2, 1e-4, 1e-4, 1e-5});
+  CHECK_FALSE(far.bonded);
+  CHECK_FALSE(far.defect);
   const double n = double(pairs.size()), expected = 0.7 * n;
   CHECK(std::abs(double(kept) - expected) < 4 * std::sqrt(n * 0.3 * 0.7));
 }

@@ -66,6 +66,7 @@ struct CandidatePair {
 template <class T>
 struct BondSite {
   bool bonded = false;
+  bool defect = false;  // eligible (m <= m0) but left unbonded as a defect
   T beta_b{};  // the drawn size ratio (also where not bonded)
   T Db{};      // Eq. 15 [m]
   T Hb{};      // max(gap, 0): 0 parallel, > 0 serial [m]
@@ -119,7 +120,9 @@ BondSite<T> cement_pair(const CementationParameters<T>& c, const CandidatePair<T
   const T Ds = T(2) * harmonic_mean_radius(swapped ? p.radius2 : p.radius1, swapped ? p.radius1 : p.radius2);
   site.Db = bond_diameter(site.beta_b, Ds);  // Eq. 15
   site.Hb = p.gap > T(0) ? p.gap : T(0);
-  site.bonded = site.Hb <= v.m0 * site.Db && !pair_is_defect(v.seed, p.sphere1, p.sphere2, double(v.defects));
+  const bool eligible = site.Hb <= v.m0 * site.Db;
+  site.defect = eligible && pair_is_defect(v.seed, p.sphere1, p.sphere2, double(v.defects));
+  site.bonded = eligible && !site.defect;
   site.volume = site.bonded ? bond_volume(site.Db, site.Hb, Ds) : T(0);
   return site;
 }

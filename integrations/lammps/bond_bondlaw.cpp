@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -568,16 +569,9 @@ void BondBondlaw::load_bonds() {
                                     2 * bondlaw::harmonic_mean_radius(radius[a], radius[b]));  // Eq. 15
         Hb = std::max(0.0, -k.overlap);
       }
-      const Law &law = laws_[std::size_t(type)];
-      try {
-        r.bond = law.make_bond(radius[a], radius[b], Db, Hb);
-      } catch (const std::invalid_argument &ex) {
-        fail_one(error, "bond_style bondlaw: bond " + std::to_string(tag[a]) + "-" + std::to_string(tag[b]) +
-                            ": " + ex.what());
-      }
-      r.state = law.form_bond({}, r.bond, k.overlap);
-      r.gap = Hb;
-      r.formed = 1.0;
+      r = formed_record(type, radius[a], radius[b], Db, Hb, k.overlap, [&] {
+        return "bond_style bondlaw: bond " + std::to_string(tag[a]) + "-" + std::to_string(tag[b]);
+      });
       std::memcpy(stored, &r, sizeof r);
       if (slot2_[e] >= 0) std::memcpy(record_of(i2, slot2_[e]), &r, sizeof r);
     }
@@ -589,19 +583,30 @@ void BondBondlaw::load_bonds() {
   records_behind_ = false;
 }
 
-void BondBondlaw::form_record(int atom_index, int slot, int type, double radius1, double radius2, double Db,
-                              double Hb, double overlap) {
-  if (!storage_) fail_one(error, "bond_style bondlaw: its records do not exist before the style is initialized");
+// A bond's record at formation: its constants from the two radii, Db and Hb,
+// its state stress-free at this overlap. `name()` says which bond a bad
+// geometry stops the run for.
+BondBondlaw::Record BondBondlaw::formed_record(int type, double radius1, double radius2, double Db, double Hb,
+                                               double overlap, const std::function<std::string()> &name) {
   Record r{};
   const Law &law = laws_[std::size_t(type)];
   try {
     r.bond = law.make_bond(radius1, radius2, Db, Hb);
   } catch (const std::invalid_argument &ex) {
-    fail_one(error, "bondlaw/cement: bond of atom " + std::to_string(atom->tag[atom_index]) + ": " + ex.what());
+    fail_one(error, name() + ": " + ex.what());
   }
   r.state = law.form_bond({}, r.bond, overlap);
   r.gap = Hb;
   r.formed = 1.0;
+  return r;
+}
+
+void BondBondlaw::form_record(int atom_index, int slot, int type, double radius1, double radius2, double Db,
+                              double Hb, double overlap) {
+  if (!storage_) fail_one(error, "bond_style bondlaw: its records do not exist before the style is initialized");
+  const Record r = formed_record(type, radius1, radius2, Db, Hb, overlap, [&] {
+    return "bondlaw/cement: bond of atom " + std::to_string(atom->tag[atom_index]);
+  });
   std::memcpy(record_of(atom_index, slot), &r, sizeof r);
 }
 

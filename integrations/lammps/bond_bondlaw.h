@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -124,6 +125,8 @@ class BondBondlaw : public Bond {
   static constexpr double time_step_fraction = 0.4;
 
   void allocate();
+  Record formed_record(int type, double radius1, double radius2, double Db, double Hb, double overlap,
+                       const std::function<std::string()> &name);
   void build_laws();
   void read_geometry();
   void open_events_file();

@@ -241,7 +241,7 @@ void CementBondlaw::command(int narg, char **arg) {
   // The bonds: stored with the atom of the smaller ID (newton_bond on) or with both (off), records formed now.
   const bool newton_bond = force->newton_bond;
   long long mine[4] = {0, 0, 0, 0};  // added, parallel, serial, already bonded (counted where the smaller ID is)
-  long long eligible = 0, bonded = 0;
+  long long bonded = 0, defects = 0;
   double volume = 0;
   std::vector<std::pair<std::size_t, bondlaw::BondSite<double>>> sites;
   const auto add_bond = [&](int i, tagint partner, const Candidate &c, const bondlaw::BondSite<double> &site,
@@ -269,7 +269,7 @@ void CementBondlaw::command(int narg, char **arg) {
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Candidate &c = candidates[k];
     const bondlaw::BondSite<double> site = bondlaw::cement_pair(parameters, c.pair);
-    eligible += site.Hb <= values.m0 * site.Db;
+    defects += site.defect;
     if (!site.bonded) continue;
     ++bonded;
     volume += site.volume;
@@ -298,8 +298,8 @@ void CementBondlaw::command(int narg, char **arg) {
   }
   if (comm->me == 0) {
     std::string text = where + ": " + std::to_string(spheres.size()) + " spheres, " +
-                       std::to_string(candidates.size()) + " candidate pairs, " + std::to_string(eligible) +
-                       " with m <= m0, " + std::to_string(eligible - bonded) + " left as defects; " +
+                       std::to_string(candidates.size()) + " candidate pairs, " + std::to_string(bonded + defects) +
+                       " with m <= m0, " + std::to_string(defects) + " left as defects; " +
                        std::to_string(added[0]) + " bonds added (" + std::to_string(added[1]) + " parallel, " +
                        std::to_string(added[2]) + " serial)";
     if (added[3] > 0) text += ", " + std::to_string(added[3]) + " pairs already bonded kept as they were";
