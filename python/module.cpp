@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <bondlaw/bondlaw.hpp>
 #include <chrono>
 #include <cmath>
@@ -459,20 +460,15 @@ py::list layout() {
   return out;
 }
 
+// One breakage event of a batched step: a row of the structured array it
+// returns (its numpy dtype derives from this struct: PYBIND11_NUMPY_DTYPE below).
 struct EventRecord {
   std::int64_t index;
   std::uint8_t mode, kind;
   double fn, fs2, fr2, ft2, normal_force, released_energy;
 };
 
-py::dtype event_dtype() {
-  py::list fields;
-  for (const auto& [name, format] : {std::pair{"index", "<i8"}, {"mode", "u1"}, {"kind", "u1"}, {"fn", "<f8"},
-                                      {"fs2", "<f8"}, {"fr2", "<f8"}, {"ft2", "<f8"}, {"normal_force", "<f8"},
-                                      {"released_energy", "<f8"}})
-    fields.append(py::make_tuple(name, format));
-  return py::dtype::from_args(fields);
-}
+py::dtype event_dtype() { return py::dtype::of<EventRecord>(); }
 
 template <class T>
 py::array step_batch(const bondlaw::ContactLaw<T, features>& law, const py::object& contacts,
@@ -495,20 +491,8 @@ py::array step_batch(const bondlaw::ContactLaw<T, features>& law, const py::obje
                         double(e.diagnostics.normal_force), double(e.released_energy)});
     });
   }
-  py::array out(event_dtype(), std::vector<py::ssize_t>{static_cast<py::ssize_t>(events.size())});
-  if (!events.empty()) {
-    auto* bytes = static_cast<char*>(out.mutable_data());
-    const auto stride = std::size_t(out.dtype().itemsize());
-    for (std::size_t n = 0; n < events.size(); ++n) {
-      const EventRecord& e = events[n];
-      char* row = bytes + n * stride;
-      std::memcpy(row, &e.index, 8);
-      row[8] = char(e.mode);
-      row[9] = char(e.kind);
-      const double values[6] = {e.fn, e.fs2, e.fr2, e.ft2, e.normal_force, e.released_energy};
-      std::memcpy(row + 10, values, sizeof values);
-    }
-  }
+  py::array_t<EventRecord> out(static_cast<py::ssize_t>(events.size()));
+  std::copy(events.begin(), events.end(), out.mutable_data());
   return out;
 }
 
@@ -644,6 +628,7 @@ void def_cementation(py::module_& m) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "bondlaw: the bonded contact model of Shen, Jiang & Thornton (2016), C++ core";
+  PYBIND11_NUMPY_DTYPE(EventRecord, index, mode, kind, fn, fs2, fr2, ft2, normal_force, released_energy);
   py::enum_<bondlaw::FailureMode>(m, "FailureMode")
       .value("intact", bondlaw::FailureMode::intact)
       .value("compression", bondlaw::FailureMode::compression)

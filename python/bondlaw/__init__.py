@@ -139,8 +139,9 @@ def _assign(columns, name, value, index):
         value = [value.Rnc, value.Rnt, value.inv_normal_range, value.inv_moment_range]
     elif not isinstance(value, (int, float, bool, _np.ndarray)):
         value = int(value)  # an enumeration
-    if column.ndim == 2:
-        column[:, index] = _np.asarray(value, dtype=column.dtype).reshape(-1, *([1] if not isinstance(index, int) else []))
+    if column.ndim == 2:  # one row per component: a column of values for a slice or index array
+        values = _np.asarray(value, dtype=column.dtype)
+        column[:, index] = values if isinstance(index, int) else values[:, None]
     else:
         column[index] = value
 
