@@ -104,9 +104,11 @@ void register_case(Case c, const char* case_name, const char* features_name) {
 template <class T>
 void register_all() {
   register_case<T, bondlaw::full_model>(Case::unbonded_sliding, "unbonded_sliding", "full");
+  register_case<T, bondlaw::full_model_with_energy>(Case::unbonded_sliding, "unbonded_sliding", "energy");
   register_case<T, scenes::unbonded_minimal>(Case::unbonded_sliding, "unbonded_sliding", "minimal");
   register_case<T, bondlaw::unbonded_only>(Case::unbonded_sliding, "unbonded_sliding", "unbonded_only");
   register_case<T, bondlaw::full_model>(Case::parallel_intact, "parallel_intact", "full");
+  register_case<T, bondlaw::full_model_with_energy>(Case::parallel_intact, "parallel_intact", "energy");
   register_case<T, scenes::parallel_minimal>(Case::parallel_intact, "parallel_intact", "minimal");
   register_case<T, bondlaw::full_model>(Case::serial_intact, "serial_intact", "full");
   register_case<T, bondlaw::minimal_bonded>(Case::serial_intact, "serial_intact", "minimal");

@@ -111,6 +111,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
                        PASS_REGULAR_EXPRESSION "ContactLaw<double, bondlaw::Features{bondlaw::feature::rolling{true}, bondlaw::feature::twisting{true}, bondlaw::feature::bonds{false}")
 endif()
 
+# The batched pass stays vectorized (GCC's report, AVX2; a conditional in the
+# step once made it scalar, 5x slower, and no test noticed).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND BONDLAW_HAVE_MARCH_X86_64_V3)
+  add_test(NAME compile_batch_vectorized
+           COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vectorized_work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_messages/vectorized.cmake)
+endif()
+
 # Device compilation of the step (CUDA): built and run when nvcc is found.
 # Without a GPU the program only reports that it compiled.
 option(BONDLAW_BUILD_CUDA_TEST "Compile the CUDA kernel test when nvcc is found" ON)

@@ -117,14 +117,19 @@ BONDLAW_HOST_DEVICE BONDLAW_INLINE Wear<T> worn_contact_radius(T& slip, Vec3<T>&
                                                                const Shrink& shrink) noexcept {
   const bool wearing = initial_radius > T(0);
   const T S_before = slip;
-  const T S_now = measure == SlipMeasure::largest_displacement ? std::max(S_before, norm(displacement_now))
-                                                                : S_before + path_increment;
+  T S_now;
+  if constexpr (E == Evaluation::branching) {
+    S_now = measure == SlipMeasure::largest_displacement ? std::max(S_before, norm(displacement_now))
+                                                         : S_before + path_increment;
+  } else {  // both, then a select: a conditional here keeps GCC from vectorizing the batched pass (5x slower)
+    const T largest = std::max(S_before, norm(displacement_now)), path = S_before + path_increment;
+    S_now = pick(measure == SlipMeasure::largest_displacement, largest, path);
+  }
   slip = pick(wearing, S_now, S_before);
   slip_displacement = pick(wearing, displacement_now, slip_displacement);
   const T before = std::max(Rc_min, shrink(initial_radius, Rc_min, S_before));  // by value: std::max returns a reference
   const T now = std::max(Rc_min, shrink(initial_radius, Rc_min, slip));
   const T r = now / before;
-  (void)E;
   return {pick(wearing, now, Rc_min), pick(wearing, r * r, T(1))};
 }
 
