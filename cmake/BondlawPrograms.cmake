@@ -29,3 +29,23 @@ function(bondlaw_program_test name source program macro)
     add_test(NAME ${name} COMMAND ${exe})
   endif()
 endfunction()
+
+# The reference integrator's programs (cemented_triaxial, make_sample) step
+# their contacts with the batched pass, which vectorizes only for AVX2 or
+# wider; compiled for this machine by default. Without FMA contraction their
+# results do not depend on the target (the same bits as the x86-64 baseline).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
+if(BONDLAW_HAVE_MARCH_NATIVE)
+  set(bondlaw_integrator_arch_default native)
+else()
+  set(bondlaw_integrator_arch_default "")
+endif()
+set(BONDLAW_INTEGRATOR_ARCH "${bondlaw_integrator_arch_default}" CACHE STRING
+    "-march for the reference integrator's programs (empty: the compiler's default target)")
+function(bondlaw_integrator_flags name)
+  target_compile_options(${name} PRIVATE -ffp-contract=off)
+  if(BONDLAW_INTEGRATOR_ARCH)
+    target_compile_options(${name} PRIVATE -march=${BONDLAW_INTEGRATOR_ARCH})
+  endif()
+endfunction()

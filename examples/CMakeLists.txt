@@ -18,6 +18,7 @@ bondlaw_program_test(bonded_pair test_bonded_pair.cpp bonded_pair BONDED_PAIR_EX
 
 find_package(OpenMP COMPONENTS CXX)
 bondlaw_program(cemented_triaxial cemented_triaxial.cpp)
+bondlaw_integrator_flags(cemented_triaxial)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(cemented_triaxial PRIVATE OpenMP::OpenMP_CXX)
 endif()

@@ -208,7 +208,7 @@ Curve run_content(Simulation s, const Options& o, double content) {
     s.wall_velocity_high.z = -0.5 * rate * (engineering ? H0 : H);
     s.axial_strain_now = (H0 - H) / H0;
     if (!made_unbreakable && 100 * s.axial_strain_now >= o.unbreakable_from) {  // Fig. 22's experiment
-      for (auto& bond : s.bonds) bond.breakable = false;
+      s.make_bonds_unbreakable();
       made_unbreakable = true;
       std::printf("    every bond unbreakable from %.2f %% strain\n", 100 * s.axial_strain_now);
     }
@@ -267,10 +267,13 @@ Curve run_content(Simulation s, const Options& o, double content) {
                    b.fn, b.fs2, b.fr2, b.ft2, b.axial_strain, b.released_energy);
   breakage.close();
   const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
+  // Side by side: the whole step per contact against the law's own scalar step on the same contacts.
+  const double whole = total / double(s.contact_steps), law_alone = s.scalar_law_seconds_per_contact();
   std::printf("  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "
-              "integration %.0f %%\n",
+              "integration %.0f %%; whole step %.1f ns per contact, the law's scalar step alone %.1f ns (ratio %.2f)\n",
               1e6 * total / double(s.steps_taken()), double(s.contact_steps) / total, 100 * s.seconds_law / total,
-              100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total);
+              100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total, 1e9 * whole,
+              1e9 * law_alone, whole / law_alone);
   return c;
 }
 

@@ -13,6 +13,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -149,6 +150,16 @@ TEST_CASE_TEMPLATE("kinematics from AoS records, interleaved triples and SoA col
   bondlaw::build_kinematics(from_triples, triples, s.sphere1.data(), s.sphere2.data(), n, T(2) * dt);
   CHECK(from_triples.dt == T(2) * dt);
   CHECK(same_bits(from_triples.get(n - 1), s.expected(n - 1, T(2) * dt)));
+
+  // By ranges, as threads would split the contacts (blocks of 128 inside: 273 = 2 x 128 + 17), an empty one too.
+  bondlaw::KinematicsArrays<T> by_ranges(n);
+  by_ranges.dt = dt;
+  for (const auto& [first, last] : {std::pair<std::size_t, std::size_t>{0, 100}, {100, 100}, {100, 229}, {229, n}})
+    bondlaw::build_kinematics_range(by_ranges.columns(), soa, bondlaw::column(s.sphere1.data()),
+                                    bondlaw::column(s.sphere2.data()), first, last, dt);
+  std::size_t differing = 0;
+  for (std::size_t c = 0; c < n; ++c) differing += !same_bits(by_ranges.get(c), s.expected(c, dt));
+  CHECK(differing == 0);
 }
 
 TEST_CASE_TEMPLATE("build_kinematics: periodic images through wrap, a bad dt refused", T, float, double) {

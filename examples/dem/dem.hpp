@@ -2,10 +2,12 @@
 // spheres with translation and rotation, leapfrog integration with Cundall's
 // local non-viscous damping, a Verlet neighbour list built from a cell grid
 // (cost linear in the sphere count), six frictionless planar walls with servo
-// control, and per-step calls of the contact law exactly as docs/contact-law.md
-// describes. Optional OpenMP over contacts: loads are computed in parallel into
-// per-contact slots and summed in contact order, so results do not depend on
-// the number of threads. The law keeps its energy budget (the energy
+// control, and the contact law's batched path (bondlaw::step_batch) over
+// SoA contact storage that follows the neighbour list (docs/contact-law.md).
+// Optional OpenMP: kinematics, the law and the integration run in contiguous
+// chunks of contacts and spheres; each sphere sums its contacts' loads in
+// contact order (a per-sphere list of its contacts, made at each rebuild), so
+// results do not depend on the number of threads and equal a serial loop. The law keeps its energy budget (the energy
 // feature): Simulation::energy() balances the walls' work against the
 // elastic, kinetic and dissipated energies (docs/validation.md).
 #pragma once
@@ -13,12 +15,17 @@
 #include <bondlaw/bondlaw.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
+#include <utility>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace dem {
 
@@ -31,10 +38,10 @@ struct Sphere {
   double radius = 0, mass = 0, inertia = 0;
 };
 
-// A candidate pair of the neighbour list, with its contact history and bond.
+// A candidate pair of the neighbour list; its contact history and bond
+// constants are contact `c` of Simulation::contacts, c its place in `pairs`.
 struct Pair {
   std::uint32_t i = 0, j = 0;
-  Law::State state{};
   int bond = -1;  // index into Simulation::bonds, -1: none
 };
 
@@ -72,6 +79,7 @@ class Simulation {
   std::vector<Sphere> spheres;
   std::vector<Law::Bond> bonds;
   std::vector<Pair> pairs;
+  bondlaw::ContactArrays<double, Law::features> contacts;  // contact c: pairs[c]'s state and bond constants
   std::vector<BreakageRecord> breakages;
   V low{}, high{};               // wall positions (the box)
   V wall_velocity_low{}, wall_velocity_high{};
@@ -106,12 +114,14 @@ class Simulation {
   // Critical step of the stiffest bonded pair (from the law's helper), for choosing dt.
   double critical_time_step() const {
     double dt_min = 1e300;
-    for (const Pair& p : pairs) {
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      const Pair& p = pairs[c];
       const Sphere &a = spheres[p.i], &b = spheres[p.j];
       const double overlap = a.radius + b.radius - bondlaw::norm(b.x - a.x);
-      const auto c = law_.critical_time_step(p.state, p.bond >= 0 ? &bonds[std::size_t(p.bond)] : nullptr, overlap,
-                                             {a.radius, a.mass, a.inertia}, {b.radius, b.mass, b.inertia});
-      dt_min = std::min(dt_min, c.min());
+      const Law::Bond bond = contacts.bond(c);
+      const auto step = law_.critical_time_step(state(c), p.bond >= 0 ? &bond : nullptr, overlap,
+                                                {a.radius, a.mass, a.inertia}, {b.radius, b.mass, b.inertia});
+      dt_min = std::min(dt_min, step.min());
     }
     for (const Sphere& s : spheres)  // a wall contact: one spring on one sphere
       dt_min = std::min(dt_min, 2 / std::sqrt(bondlaw::particle_normal_stiffness(law_.particle()->youngs_modulus, s.radius) / s.mass));
@@ -125,11 +135,9 @@ class Simulation {
     const auto t0 = clock::now();
     if (needs_rebuild()) rebuild();
     const auto t1 = clock::now();
-    for (Sphere& s : spheres) s.force = s.torque = V{};
     contact_loads(measure_energy);
     const auto t2 = clock::now();
-    wall_loads(measure_energy);
-    integrate();
+    sphere_pass(measure_energy);  // contact and wall loads summed, then the integration
     if (measure_energy) measured_.kinetic = kinetic_energy();
     move_walls();
     const auto t3 = clock::now();
@@ -141,6 +149,33 @@ class Simulation {
     time += dt;
   }
   std::size_t steps_taken() const { return steps_; }
+
+  // The law's own cost, for the profile line: the scalar step
+  // (ContactLaw::step) over copies of every contact's state with the last
+  // step's kinematics, one contact after another, best of `rounds` passes
+  // [s per contact]. Nothing of the simulation changes.
+  double scalar_law_seconds_per_contact(int rounds = 5) const {
+    const std::size_t n = pairs.size();
+    if (n == 0 || kinematics_.size() != n) return 0;
+    std::vector<Law::State> states(n);
+    std::vector<Law::Bond> bond_of(n);
+    std::vector<bondlaw::ContactKinematics<double>> k(n);
+    for (std::size_t c = 0; c < n; ++c) states[c] = state(c), bond_of[c] = contacts.bond(c), k[c] = kinematics_.get(c);
+    double best = 1e300, checksum = 0;
+    for (int round = 0; round < rounds; ++round) {
+      std::vector<Law::State> trial = states;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t c = 0; c < n; ++c) {
+        const auto r = pairs[c].bond >= 0 ? law_.step(trial[c], bond_of[c], k[c]) : law_.step(trial[c], k[c]);
+        trial[c] = r.state;
+        checksum += r.loads.force.x;
+      }
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    volatile double keep = checksum;  // the loop's results are used
+    (void)keep;
+    return best / double(n);
+  }
 
   // The budget at the last step(true), less what it was when
   // start_energy_budget() was called (just after a step(true)).
@@ -167,24 +202,38 @@ class Simulation {
   double assign_bonds(Choose&& choose) {
     rebuild();
     double volume_of_bonds = 0;
-    for (Pair& p : pairs) {
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      Pair& p = pairs[c];
       const Sphere &a = spheres[p.i], &b = spheres[p.j];
       const double gap = bondlaw::norm(b.x - a.x) - a.radius - b.radius;
-      const double Db = choose(p, gap);
+      const double Db = choose(std::as_const(p), gap);
       if (Db <= 0) continue;
       const double Hb = std::max(gap, 0.0);
       bonds.push_back(law_.make_bond(a.radius, b.radius, Db, Hb));
       p.bond = int(bonds.size() - 1);
-      p.state = law_.form_bond(p.state, bonds.back(), -gap);
+      contacts.set_bond(c, bonds.back());
+      contacts.set_state(c, law_.form_bond(state(c), bonds.back(), -gap));
       volume_of_bonds += bondlaw::bond_volume(Db, Hb, 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius));
     }
     return volume_of_bonds;
   }
 
+  // Contact c's state (of pairs[c]).
+  Law::State state(std::size_t c) const { return contacts.state(c); }
+  // Whether pairs[c] holds a bond that has not broken.
+  bool intact_bond(std::size_t c) const {
+    return pairs[c].bond >= 0 && contacts.state(c).bond != bondlaw::BondKind::none;
+  }
   std::size_t intact_bonds() const {
     std::size_t n = 0;
-    for (const Pair& p : pairs) n += p.bond >= 0 && p.state.bond != bondlaw::BondKind::none;
+    for (std::size_t c = 0; c < pairs.size(); ++c) n += intact_bond(c);
     return n;
+  }
+  // From now on no bond breaks (Fig. 22's experiment).
+  void make_bonds_unbreakable() {
+    for (Law::Bond& b : bonds) b.breakable = false;
+    for (std::size_t c = 0; c < pairs.size(); ++c)
+      if (pairs[c].bond >= 0) contacts.set_bond(c, bonds[std::size_t(pairs[c].bond)]);
   }
 
  private:
@@ -198,8 +247,10 @@ class Simulation {
     return 4 * worst > skin * skin;
   }
 
-  // Verlet list from a cell grid; histories of surviving pairs carried over;
-  // bonded pairs always kept.
+  // Verlet list from a cell grid; histories of surviving pairs carried over
+  // (the pairs found, sorted, merged with the old list, which is sorted too:
+  // no hash map); bonded pairs always kept. The contacts' storage follows
+  // (ContactArrays::gather) and each sphere's list of contacts is remade.
   void rebuild() {
     ++rebuilds;
     double rmax = 0;
@@ -207,56 +258,86 @@ class Simulation {
     const double cell = 2 * rmax + skin;
     const V size = high - low;
     const int nx = std::max(1, int(size.x / cell)), ny = std::max(1, int(size.y / cell)), nz = std::max(1, int(size.z / cell));
-    std::vector<std::vector<std::uint32_t>> cells(std::size_t(nx) * ny * nz);
-    const auto index = [&](const V& x, int& cx, int& cy, int& cz) {
-      cx = std::clamp(int((x.x - low.x) / size.x * nx), 0, nx - 1);
-      cy = std::clamp(int((x.y - low.y) / size.y * ny), 0, ny - 1);
-      cz = std::clamp(int((x.z - low.z) / size.z * nz), 0, nz - 1);
+    const std::size_t cell_count = std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
+    const auto cell_of = [&](const V& x) {
+      const int cx = std::clamp(int((x.x - low.x) / size.x * nx), 0, nx - 1);
+      const int cy = std::clamp(int((x.y - low.y) / size.y * ny), 0, ny - 1);
+      const int cz = std::clamp(int((x.z - low.z) / size.z * nz), 0, nz - 1);
+      return std::array<int, 3>{cx, cy, cz};
     };
+    // Spheres by cell (counting sort: each cell's spheres in increasing index).
+    std::vector<std::uint32_t> start(cell_count + 1, 0), members(spheres.size());
+    std::vector<std::uint32_t> home(spheres.size());
     for (std::uint32_t i = 0; i < spheres.size(); ++i) {
-      int cx, cy, cz;
-      index(spheres[i].x, cx, cy, cz);
-      cells[(std::size_t(cz) * ny + cy) * nx + cx].push_back(i);
+      const auto c = cell_of(spheres[i].x);
+      home[i] = std::uint32_t((std::size_t(c[2]) * ny + c[1]) * nx + c[0]);
+      ++start[home[i] + 1];
     }
-    std::unordered_map<std::uint64_t, std::size_t> old;
-    old.reserve(pairs.size() * 2);
-    for (std::size_t k = 0; k < pairs.size(); ++k) old[key(pairs[k].i, pairs[k].j)] = k;
-    std::vector<Pair> next;
-    next.reserve(pairs.size() + 16);
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::uint32_t i = 0; i < spheres.size(); ++i) members[fill[home[i]]++] = i;
+    }
+    found_.clear();
     for (std::uint32_t i = 0; i < spheres.size(); ++i) {
-      int cx, cy, cz;
-      index(spheres[i].x, cx, cy, cz);
+      const auto c = cell_of(spheres[i].x);
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
-            const int x = cx + dx, y = cy + dy, z = cz + dz;
+            const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
             if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) continue;
-            for (std::uint32_t j : cells[(std::size_t(z) * ny + y) * nx + x]) {
+            const std::size_t n = (std::size_t(z) * ny + y) * nx + x;
+            for (std::uint32_t m = start[n]; m < start[n + 1]; ++m) {
+              const std::uint32_t j = members[m];
               if (j <= i) continue;
               const double reach = spheres[i].radius + spheres[j].radius + skin;
-              if (bondlaw::squared_norm(spheres[j].x - spheres[i].x) > reach * reach) continue;
-              Pair p{i, j, {}, -1};
-              if (auto it = old.find(key(i, j)); it != old.end()) {
-                p = pairs[it->second];
-                old.erase(it);  // what stays in `old` was not found again
-              }
-              next.push_back(p);
+              if (bondlaw::squared_norm(spheres[j].x - spheres[i].x) <= reach * reach) found_.push_back(key(i, j));
             }
           }
     }
-    for (const auto& [pair_key, k] : old) {  // an intact bond holds its pair in the list
-      if (pairs[k].bond >= 0 && pairs[k].state.bond != bondlaw::BondKind::none) {
+    std::sort(found_.begin(), found_.end());
+    // Merge: a pair found keeps its old contact; an old pair not found stays
+    // if it holds an intact bond, else leaves (its dissipation kept in the budget).
+    std::vector<Pair> next;
+    next.reserve(found_.size() + 16);
+    from_.clear();
+    std::size_t k = 0;
+    const auto leave_or_keep = [&](std::size_t old) {
+      if (intact_bond(old)) {
+        next.push_back(pairs[old]);
+        from_.push_back(old);
+      } else {
+        add_dissipation(retired_, contacts.state(old));
+      }
+    };
+    for (const std::uint64_t f : found_) {
+      for (; k < pairs.size() && key(pairs[k].i, pairs[k].j) < f; ++k) leave_or_keep(k);
+      if (k < pairs.size() && key(pairs[k].i, pairs[k].j) == f) {
         next.push_back(pairs[k]);
-      } else {  // the pair leaves the list: its dissipation stays in the budget (its springs are unloaded)
-        add_dissipation(retired_, pairs[k].state);
+        from_.push_back(k++);
+      } else {
+        next.push_back({std::uint32_t(f >> 32), std::uint32_t(f & 0xffffffffu), -1});
+        from_.push_back(decltype(contacts)::fresh);
       }
     }
-    std::sort(next.begin(), next.end(), [](const Pair& a, const Pair& b) { return key(a.i, a.j) < key(b.i, b.j); });
+    for (; k < pairs.size(); ++k) leave_or_keep(k);
     pairs = std::move(next);
+    contacts.gather(from_);
+    // Each sphere's contacts, in contact order (2 c + 0: its sphere 1, 2 c + 1: its sphere 2).
+    contacts_of_start_.assign(spheres.size() + 1, 0);
+    for (const Pair& p : pairs) ++contacts_of_start_[p.i + 1], ++contacts_of_start_[p.j + 1];
+    std::partial_sum(contacts_of_start_.begin(), contacts_of_start_.end(), contacts_of_start_.begin());
+    contacts_of_.resize(2 * pairs.size());
+    {
+      std::vector<std::uint32_t> fill(contacts_of_start_.begin(), contacts_of_start_.end() - 1);
+      for (std::uint32_t c = 0; c < pairs.size(); ++c) {
+        contacts_of_[fill[pairs[c].i]++] = 2 * c;
+        contacts_of_[fill[pairs[c].j]++] = 2 * c + 1;
+      }
+    }
     reference_.resize(spheres.size());
     for (std::size_t i = 0; i < spheres.size(); ++i) reference_[i] = spheres[i].x;
   }
-
   static std::uint64_t key(std::uint32_t i, std::uint32_t j) { return (std::uint64_t(i) << 32) | j; }
 
   // A contact's cumulative dissipated and released energy, into a budget.
@@ -267,45 +348,68 @@ class Simulation {
     b.released += s.released_energy;
   }
 
-  void contact_loads(bool measure_energy) {
-    loads_.resize(pairs.size());
-    events_.assign(pairs.size(), 0);
-    event_data_.resize(pairs.size());
-    if (measure_energy) elastic_.assign(pairs.size(), 0);
-    const long n = long(pairs.size());
-#pragma omp parallel for schedule(static)
-    for (long c = 0; c < n; ++c) {
-      Pair& p = pairs[std::size_t(c)];
-      const Sphere &a = spheres[p.i], &b = spheres[p.j];
-      const auto k = bondlaw::contact_kinematics(a.x, a.v, a.w, a.radius, b.x, b.v, b.w, b.radius, dt);
-      const bool bonded = p.bond >= 0;
-      const auto r = bonded ? law_.step(p.state, bonds[std::size_t(p.bond)], k) : law_.step(p.state, k);
-      p.state = r.state;
-      loads_[std::size_t(c)] = bondlaw::sphere_loads(r.loads, k);
-      if (measure_energy)
-        elastic_[std::size_t(c)] =
-            law_.elastic_energy(p.state, bonded ? &bonds[std::size_t(p.bond)] : nullptr, k.overlap, a.radius, b.radius)
-                .total();
-      if (r.event.occurred()) {
-        events_[std::size_t(c)] = 1;
-        const auto& d = r.event.diagnostics;
-        event_data_[std::size_t(c)] = {time, 0, r.event.mode, r.event.kind, r.event.fn, d.fs2, d.fr2, d.ft2,
-                                       r.event.released_energy};
-      }
+  // Runs each(first, last) on contiguous chunks of [0, n), one per OpenMP thread.
+  template <class Each>
+  static void in_chunks(std::size_t n, Each&& each) {
+#pragma omp parallel
+    {
+      std::size_t thread = 0, threads = 1;
+#ifdef _OPENMP
+      thread = std::size_t(omp_get_thread_num());
+      threads = std::size_t(omp_get_num_threads());
+#endif
+      each(n * thread / threads, n * (thread + 1) / threads);
     }
-    for (std::size_t c = 0; c < pairs.size(); ++c) {  // in contact order: independent of threads
-      const auto& l = loads_[c];
-      Sphere &a = spheres[pairs[c].i], &b = spheres[pairs[c].j];
-      a.force += l.force1;
-      a.torque += l.torque1;
-      b.force += l.force2;
-      b.torque += l.torque2;
-      if (events_[c]) {
-        BreakageRecord e = event_data_[c];
+  }
+
+  // Kinematics, the law's batched pass and each contact's sphere loads, by
+  // chunks of contacts.
+  void contact_loads(bool measure_energy) {
+    const std::size_t n = pairs.size();
+    if (kinematics_.size() != n) kinematics_.resize(n);
+    kinematics_.dt = dt;
+    if (loads_.size() != n) loads_.resize(n);
+    sphere_loads_.resize(n);
+    flags_.resize(n);
+    events_.assign(n, 0);
+    event_data_.resize(n);
+    if (measure_energy) elastic_.assign(n, 0);
+    const bondlaw::KinematicsColumns<double> columns = kinematics_.columns();
+    const bondlaw::KinematicsView<double> k = kinematics_.view();
+    const bondlaw::ContactView<double, Law::features> c = contacts.view();
+    const bondlaw::LoadsView<double> l = loads_.view();
+    const Sphere* sphere = spheres.data();
+    const bondlaw::SphereArrays<double> sphere_arrays{
+        bondlaw::record_vectors(sphere, &Sphere::x), bondlaw::record_vectors(sphere, &Sphere::v),
+        bondlaw::record_vectors(sphere, &Sphere::w), bondlaw::record_scalars(sphere, &Sphere::radius)};
+    const Pair* pair = pairs.data();
+    const auto sphere1 = bondlaw::record_scalars(pair, &Pair::i), sphere2 = bondlaw::record_scalars(pair, &Pair::j);
+    in_chunks(n, [&](std::size_t first, std::size_t last) {
+      bondlaw::build_kinematics_range(columns, sphere_arrays, sphere1, sphere2, first, last, dt);
+      bondlaw::step_batch(law_, c.slice(first, last - first), k.slice(first, last - first),
+                          l.slice(first, last - first), flags_.data() + first,
+                          [&](std::size_t i, const Law::Event& event) {
+                            events_[first + i] = 1;
+                            const auto& d = event.diagnostics;
+                            event_data_[first + i] = {time,   0,     event.mode, event.kind,           event.fn,
+                                                      d.fs2, d.fr2, d.ft2,      event.released_energy};
+                          });
+      for (std::size_t i = first; i < last; ++i) sphere_loads_[i] = bondlaw::sphere_loads(l.get(i), k.get(i));
+      if (measure_energy)
+        for (std::size_t i = first; i < last; ++i) {
+          const Pair& p = pairs[i];
+          const Law::Bond bond = c.bond(i);
+          elastic_[i] = law_.elastic_energy(c.state(i), p.bond >= 0 ? &bond : nullptr, k.get(i).overlap,
+                                            spheres[p.i].radius, spheres[p.j].radius)
+                            .total();
+        }
+    });
+    for (std::size_t i = 0; i < n; ++i)  // in contact order
+      if (events_[i]) {
+        BreakageRecord e = event_data_[i];
         e.axial_strain = axial_strain_now;
         breakages.push_back(e);
       }
-    }
     if (measure_energy) {  // in contact order, as the loads
       EnergyBudget& m = measured_;
       m.elastic = 0;
@@ -313,35 +417,86 @@ class Simulation {
       m.rolling = retired_.rolling;
       m.twisting = retired_.twisting;
       m.released = retired_.released;
-      for (std::size_t c = 0; c < pairs.size(); ++c) {
-        m.elastic += elastic_[c];
-        add_dissipation(m, pairs[c].state);
+      for (std::size_t i = 0; i < n; ++i) {
+        m.elastic += elastic_[i];
+        add_dissipation(m, c.state(i));
       }
     }
   }
 
+  // By chunks of spheres: each sphere sums its contacts' loads in contact
+  // order (what a serial loop over the contacts gives, bit for bit), adds its
+  // wall springs and is integrated; what the walls and the damping sum over
+  // spheres is kept per sphere and summed in sphere order afterwards, so
+  // nothing depends on the number of threads.
+  //
   // Frictionless walls: a normal spring Kn = 2 Ep r per sphere-wall contact.
   // The walls' work on the spheres: the trapezoid of each wall's force on
   // its displacement since the last step (the low wall pushes towards +axis,
   // the high wall towards -axis); the springs' energy 0.5 Kn under^2.
-  void wall_loads(bool measure_energy) {
+  //
+  // Leapfrog with Cundall's local damping: F - damping |F| sign(v), per
+  // component. The damping's work: its force on the step's mean velocity
+  // (v_old + v_new)/2, the velocity leapfrog's kinetic energy change pairs
+  // with: 0.5 m (v_new^2 - v_old^2) = (F + F_damping) (v_old + v_new)/2 dt.
+  void sphere_pass(bool measure_energy) {
     const V force_low_before = wall_force_low, force_high_before = wall_force_high;
+    const double Ep = law_.particle()->youngs_modulus;
+    terms_.resize(spheres.size());
+    in_chunks(spheres.size(), [&](std::size_t first, std::size_t last) {
+      for (std::size_t i = first; i < last; ++i) {
+        Sphere& s = spheres[i];
+        SphereTerms& t = terms_[i];
+        V force{}, torque{};
+        for (std::uint32_t m = contacts_of_start_[i]; m < contacts_of_start_[i + 1]; ++m) {
+          const bondlaw::SphereLoads<double>& loads = sphere_loads_[contacts_of_[m] / 2];
+          const bool second = contacts_of_[m] & 1;
+          force += second ? loads.force2 : loads.force1;
+          torque += second ? loads.torque2 : loads.torque1;
+        }
+        const double k = bondlaw::particle_normal_stiffness(Ep, s.radius);
+        for (int axis = 0; axis < 3; ++axis) {
+          const double x = component(s.x, axis);
+          const double under = s.radius - (x - component(low, axis));
+          const double over = s.radius - (component(high, axis) - x);
+          double f = 0;
+          t.wall_low[axis] = t.wall_high[axis] = t.touch_low[axis] = t.touch_high[axis] = 0;
+          if (under > 0) f += k * under, t.wall_low[axis] = k * under, t.touch_low[axis] = 1;
+          if (over > 0) f -= k * over, t.wall_high[axis] = k * over, t.touch_high[axis] = 1;
+          t.wall_elastic[axis] = measure_energy ? 0.5 * k * (std::max(under, 0.0) * std::max(under, 0.0) +
+                                                             std::max(over, 0.0) * std::max(over, 0.0))
+                                                : 0.0;
+          add(force, axis, f);
+        }
+        s.force = force;
+        s.torque = torque;
+        const auto advance = [&](double& v, double f, double mass, double& work) {
+          const double fd = -damping * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0);
+          const double v_new = v + (f + fd) / mass * dt;
+          work = fd * 0.5 * (v + v_new) * dt;
+          v = v_new;
+        };
+        advance(s.v.x, s.force.x, s.mass, t.damping[0]);
+        advance(s.v.y, s.force.y, s.mass, t.damping[1]);
+        advance(s.v.z, s.force.z, s.mass, t.damping[2]);
+        advance(s.w.x, s.torque.x, s.inertia, t.damping[3]);
+        advance(s.w.y, s.torque.y, s.inertia, t.damping[4]);
+        advance(s.w.z, s.torque.z, s.inertia, t.damping[5]);
+        s.x += s.v * dt;
+      }
+    });
     wall_force_low = wall_force_high = V{};
     wall_contacts_low = wall_contacts_high = V{};
-    const double Ep = law_.particle()->youngs_modulus;
-    double elastic = 0;
-    for (Sphere& s : spheres) {
-      const double k = bondlaw::particle_normal_stiffness(Ep, s.radius);
+    double elastic = 0, work = 0;
+    for (const SphereTerms& t : terms_) {  // in sphere order
       for (int axis = 0; axis < 3; ++axis) {
-        const double x = component(s.x, axis);
-        const double under = s.radius - (x - component(low, axis));
-        const double over = s.radius - (component(high, axis) - x);
-        double f = 0;
-        if (under > 0) f += k * under, add(wall_force_low, axis, k * under), add(wall_contacts_low, axis, 1);
-        if (over > 0) f -= k * over, add(wall_force_high, axis, k * over), add(wall_contacts_high, axis, 1);
-        if (measure_energy) elastic += 0.5 * k * (std::max(under, 0.0) * std::max(under, 0.0) + std::max(over, 0.0) * std::max(over, 0.0));
-        add(s.force, axis, f);
+        add(wall_force_low, axis, t.wall_low[axis]);
+        add(wall_contacts_low, axis, t.touch_low[axis]);
+        add(wall_force_high, axis, t.wall_high[axis]);
+        add(wall_contacts_high, axis, t.touch_high[axis]);
+        elastic += t.wall_elastic[axis];
       }
+      for (const double d : t.damping) work -= d;
     }
     if (walls_seen_) {
       boundary_work += bondlaw::dot(force_low_before + wall_force_low, low - low_before_) * 0.5 -
@@ -354,35 +509,11 @@ class Simulation {
       measured_.elastic += elastic;
       measured_.boundary_work = boundary_work;
     }
-  }
-
-  static void add(V& v, int axis, double value) { (axis == 0 ? v.x : axis == 1 ? v.y : v.z) += value; }
-
-  // Leapfrog with Cundall's local damping: F - damping |F| sign(v), per
-  // component. The damping's work: its force on the step's mean velocity
-  // (v_old + v_new)/2, the velocity leapfrog's kinetic energy change pairs
-  // with: 0.5 m (v_new^2 - v_old^2) = (F + F_damping) (v_old + v_new)/2 dt.
-  void integrate() {
-    const auto damping_force = [this](double f, double v) { return -damping * std::abs(f) * (v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0); };
-    double work = 0;
-    const auto advance = [&](double& v, double f, double mass) {
-      const double fd = damping_force(f, v);
-      const double v_new = v + (f + fd) / mass * dt;
-      work -= fd * 0.5 * (v + v_new) * dt;
-      v = v_new;
-    };
-    for (Sphere& s : spheres) {
-      advance(s.v.x, s.force.x, s.mass);
-      advance(s.v.y, s.force.y, s.mass);
-      advance(s.v.z, s.force.z, s.mass);
-      advance(s.w.x, s.torque.x, s.inertia);
-      advance(s.w.y, s.torque.y, s.inertia);
-      advance(s.w.z, s.torque.z, s.inertia);
-      s.x += s.v * dt;
-    }
     damping_work += work;
     measured_.damping = damping_work;
   }
+
+  static void add(V& v, int axis, double value) { (axis == 0 ? v.x : axis == 1 ? v.y : v.z) += value; }
 
   double kinetic_energy() const {
     double e = 0;
@@ -401,7 +532,19 @@ class Simulation {
   bool walls_seen_ = false;
   V low_before_{}, high_before_{};
   std::vector<V> reference_;
-  std::vector<bondlaw::SphereLoads<double>> loads_;
+  bondlaw::KinematicsArrays<double> kinematics_;
+  bondlaw::LoadArrays<double> loads_;
+  std::vector<bondlaw::SphereLoads<double>> sphere_loads_;
+  // What a sphere adds to the sums over spheres of one step (sphere_pass).
+  struct SphereTerms {
+    double wall_low[3], wall_high[3], touch_low[3], touch_high[3], wall_elastic[3];
+    double damping[6];  // the damping's work on each velocity component
+  };
+  std::vector<SphereTerms> terms_;
+  std::vector<std::uint8_t> flags_;  // step_batch's scratch
+  std::vector<std::uint64_t> found_;  // rebuild(): the pairs found, as keys
+  std::vector<std::size_t> from_;     // rebuild(): where each contact's history was
+  std::vector<std::uint32_t> contacts_of_start_, contacts_of_;  // each sphere's contacts (2 c + side)
   std::vector<char> events_;
   std::vector<BreakageRecord> event_data_;
 };

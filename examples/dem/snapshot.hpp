@@ -34,9 +34,9 @@ inline std::vector<int> bond_clusters(const Simulation& s) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
     return i;
   };
-  for (const Pair& p : s.pairs)
-    if (p.bond >= 0 && p.state.bond != bondlaw::BondKind::none) {
-      const std::size_t a = root(p.i), b = root(p.j);
+  for (std::size_t c = 0; c < s.pairs.size(); ++c)
+    if (s.intact_bond(c)) {
+      const std::size_t a = root(s.pairs[c].i), b = root(s.pairs[c].j);
       if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
   std::vector<std::size_t> size(s.spheres.size(), 0);
@@ -70,8 +70,8 @@ inline std::vector<std::pair<std::size_t, std::size_t>> cluster_size_histogram(c
 // beta_b = Db/Ds of every intact bond (Fig. 15c: which sizes survive), in pair order.
 inline std::vector<double> intact_bond_size_ratios(const Simulation& s) {
   std::vector<double> out;
-  for (const Pair& p : s.pairs)
-    if (p.bond >= 0 && p.state.bond != bondlaw::BondKind::none)
+  for (std::size_t c = 0; c < s.pairs.size(); ++c)
+    if (const Pair& p = s.pairs[c]; s.intact_bond(c))
       out.push_back(s.bonds[std::size_t(p.bond)].radius /
                     bondlaw::harmonic_mean_radius(s.spheres[p.i].radius, s.spheres[p.j].radius));
   return out;
@@ -127,14 +127,15 @@ inline void write_vtk(const std::string& prefix, const Simulation& s, const std:
     bondlaw::FailureDiagnostics<double> failure;
   };
   std::vector<Line> lines;
-  for (const Pair& p : s.pairs) {
+  for (std::size_t c = 0; c < s.pairs.size(); ++c) {
+    const Pair& p = s.pairs[c];
     if (p.bond < 0) continue;
     const auto& bond = s.bonds[std::size_t(p.bond)];
-    Line l{p.i, p.j, int(bond.kind), p.state.bond != bondlaw::BondKind::none ? 1 : 0, {}};
+    Line l{p.i, p.j, int(bond.kind), s.intact_bond(c) ? 1 : 0, {}};
     if (l.intact) {
       const Sphere &a = s.spheres[p.i], &b = s.spheres[p.j];
       const double overlap = a.radius + b.radius - bondlaw::norm(b.x - a.x);
-      l.failure = s.law_.bond_failure(p.state, bond, overlap);
+      l.failure = s.law_.bond_failure(s.state(c), bond, overlap);
     }
     lines.push_back(l);
   }

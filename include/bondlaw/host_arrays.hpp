@@ -5,14 +5,17 @@
 //   - array of structures (a record per sphere: record_vectors, record_scalars),
 //   - interleaved triples (x[3 i + c], LAMMPS' x, v, omega, f, torque: interleaved),
 //   - structure of arrays (one column per component: column_vectors, columns).
-// Nothing is copied into an AoS scratch of ContactKinematics; both loops do
-// what contact_kinematics and sphere_loads do for one contact, bit for bit.
+// Nothing is copied into an AoS scratch of ContactKinematics (the kinematics
+// gather blocks of 128 contacts' sphere data into columns, so that their
+// arithmetic vectorizes); both loops do what contact_kinematics and
+// sphere_loads do for one contact, bit for bit.
 #pragma once
 
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "batch.hpp"
 #include "kinematics.hpp"
@@ -137,6 +140,70 @@ struct NoWrap {
   }
 };
 
+namespace detail {
+
+// A block of contacts' sphere data gathered into columns, so that the
+// arithmetic runs in a loop of its own over contiguous data: it vectorizes
+// (one loop that gathers and computes does not; 19 against 7 ns per contact
+// on AVX-512, docs/performance.md).
+template <class T>
+struct KinematicsGather {
+  static constexpr std::size_t size = 128;
+  alignas(64) T x1[3][size], v1[3][size], w1[3][size], r1[size];
+  alignas(64) T x2[3][size], v2[3][size], w2[3][size], r2[size];
+};
+
+template <class T>
+BONDLAW_NOINLINE void kinematics_of_gather(const KinematicsGather<T>& __restrict g, const KinematicsColumns<T> out,
+                                           std::size_t first, std::size_t count, T dt) noexcept {
+  BONDLAW_VECTORIZE
+  for (std::size_t m = 0; m < count; ++m) {
+    const Vec3<T> x1{g.x1[0][m], g.x1[1][m], g.x1[2][m]}, v1{g.v1[0][m], g.v1[1][m], g.v1[2][m]};
+    const Vec3<T> w1{g.w1[0][m], g.w1[1][m], g.w1[2][m]};
+    const Vec3<T> x2{g.x2[0][m], g.x2[1][m], g.x2[2][m]}, v2{g.v2[0][m], g.v2[1][m], g.v2[2][m]};
+    const Vec3<T> w2{g.w2[0][m], g.w2[1][m], g.w2[2][m]};
+    out.set(first + m, contact_kinematics(x1, v1, w1, g.r1[m], x2, v2, w2, g.r2[m], dt));
+  }
+}
+
+template <class T>
+BONDLAW_INLINE void put(T (&columns)[3][KinematicsGather<T>::size], std::size_t m, const Vec3<T>& v) noexcept {
+  columns[0][m] = v.x;
+  columns[1][m] = v.y;
+  columns[2][m] = v.z;
+}
+
+}  // namespace detail
+
+// The kinematics of contacts [first, last) only, into columns the caller
+// sized (KinematicsArrays::columns(); dt is the caller's to set): for a host
+// that splits its contacts among threads. What build_kinematics does for
+// those contacts, bit for bit.
+template <class T, class Index, class Wrap = NoWrap>
+void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<T>& spheres,
+                            StridedScalars<const Index> sphere1, StridedScalars<const Index> sphere2, std::size_t first,
+                            std::size_t last, T dt, Wrap&& wrap = Wrap{}) noexcept {
+  detail::KinematicsGather<T> g;
+  constexpr std::size_t block = detail::KinematicsGather<T>::size;
+  for (std::size_t start = first; start < last; start += block) {
+    const std::size_t count = last - start < block ? last - start : block;
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::size_t c = start + m;
+      const auto i = std::size_t(sphere1[c]), j = std::size_t(sphere2[c]);
+      const Vec3<T> x1 = spheres.position.get(i);
+      detail::put(g.x1, m, x1);
+      detail::put(g.v1, m, spheres.velocity.get(i));
+      detail::put(g.w1, m, spheres.angular_velocity.get(i));
+      g.r1[m] = spheres.radius[i];
+      detail::put(g.x2, m, wrap(c, x1, spheres.position.get(j)));
+      detail::put(g.v2, m, spheres.velocity.get(j));
+      detail::put(g.w2, m, spheres.angular_velocity.get(j));
+      g.r2[m] = spheres.radius[j];
+    }
+    detail::kinematics_of_gather(g, out, start, count, dt);
+  }
+}
+
 // The kinematics of contacts [0, count) between spheres sphere1[c] and
 // sphere2[c], into `out` (resized to count; its dt set to this step's dt).
 // `wrap(c, x1, x2)` returns where sphere 2's image in contact with sphere 1
@@ -148,15 +215,7 @@ void build_kinematics(KinematicsArrays<T>& out, const SphereArrays<T>& spheres, 
     throw std::invalid_argument("build_kinematics: dt = " + std::to_string(double(dt)) + " s, must be > 0");
   if (out.size() != count) out.resize(count);
   out.dt = dt;
-  KinematicsColumns<T> columns = out.columns();
-  for (std::size_t c = 0; c < count; ++c) {
-    const auto i = std::size_t(sphere1[c]), j = std::size_t(sphere2[c]);
-    const Vec3<T> x1 = spheres.position.get(i);
-    const Vec3<T> x2 = wrap(c, x1, spheres.position.get(j));
-    columns.set(c, contact_kinematics(x1, spheres.velocity.get(i), spheres.angular_velocity.get(i), spheres.radius[i],
-                                      x2, spheres.velocity.get(j), spheres.angular_velocity.get(j), spheres.radius[j],
-                                      dt));
-  }
+  build_kinematics_range(out.columns(), spheres, sphere1, sphere2, 0, count, dt, std::forward<Wrap>(wrap));
 }
 
 // The same with plain index arrays (int, std::uint32_t, std::size_t, ...).

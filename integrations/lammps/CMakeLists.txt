@@ -42,6 +42,7 @@ set_source_files_properties(cement_bondlaw.cpp PROPERTIES COMPILE_OPTIONS -ffp-c
 # The sample generator uses only the library and the reference integrator.
 find_package(OpenMP COMPONENTS CXX)
 bondlaw_program(make_sample make_sample.cpp)
+bondlaw_integrator_flags(make_sample)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(make_sample PRIVATE OpenMP::OpenMP_CXX)
 endif()
