@@ -5,9 +5,10 @@
 // or (--test unconfined, Fig. 17) unloaded to a 1 kPa seating stress and
 // compressed axially while the lateral walls retreat from it (the sample stands free).
 //
-// cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P] ... (--help lists them all)
+// cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P1,P2,...] ... (--help lists them all)
 //
-// Writes DIR/triaxial_<content>.csv (unconfined_<content>.csv) (axial strain, q, volumetric strain,
+// Writes DIR/triaxial_<content>.csv (unconfined_<content>.csv; with several confining stresses
+// triaxial_<content>_<P>kPa.csv) (axial strain, q, volumetric strain,
 // broken bond fraction, the energy budget of the shear stage) and
 // DIR/breakage_<content>.csv (mode, fn, fs2, fr2, ft2, strain, released
 // energy) and prints the peak deviator stress and the energy balance of each
@@ -38,7 +39,8 @@ using dem::V;
 struct Options {
   long spheres = 500;
   std::vector<double> contents{0, 1, 3};  // bond volume content Vb/Vs [%]
-  double confining = 100e3, eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
+  std::vector<double> confining{100e3};  // each content is tested at each, on the one sample [Pa]
+  double eb_over_ep = 0.05, sigma_c = 80e6, sigma_t = 7e6, m0 = 0.1, w = 0.2, strain = 0.08;
   double defects = 0;  // fraction of eligible pairs left unbonded (Section 5, Fig. 19b)
   double axial_strain = 0;  // > 0: the shear stage to this (H0 - H)/H0 [%] at a constant wall speed, not --strain
   unsigned seed = 1;
@@ -49,6 +51,8 @@ struct Options {
   std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
   std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
   double unbreakable_from = 100;        // axial strain [%] from which every bond is unbreakable (Fig. 22)
+  double void_ratio = 0;                // > 0: the sample's void ratio at 50 kPa, by the packing friction
+  double packing_friction = 0.1;        // the friction while packing (unless --void-ratio chooses it)
   std::string out = ".";
 };
 
@@ -62,7 +66,10 @@ bool parse(int argc, char** argv, Options& o) {
                       "peak deviator stress of each content.");
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
-      .real("--confining", o.confining, "Pa", "confining stress", cli::open_closed(0, 1e9))
+      .real_list("--confining", o.confining, "Pa",
+                 "confining stresses; each content is tested at each on the one sample (several: the files are "
+                 "named <test>_<content>_<P>kPa.csv, for Fig. 18's envelopes)",
+                 cli::open_closed(0, 1e9))
       .real("--eb-over-ep", o.eb_over_ep, "", "bond to particle Young's modulus ratio Eb/Ep", cli::positive())
       .real("--sigma-c", o.sigma_c, "Pa", "bond compressive strength", cli::positive())
       .real("--sigma-t", o.sigma_t, "Pa", "bond tensile strength", cli::positive())
@@ -92,6 +99,14 @@ bool parse(int argc, char** argv, Options& o) {
                  "axial strains at which to write DIR/<test>_<content>_at_<strain>pct_{spheres,bonds}.vtp "
                  "(ParaView) and the sizes of the clusters joined by intact bonds to DIR/clusters_<content>.csv",
                  cli::closed(0, 100))
+      .real("--void-ratio", o.void_ratio, "",
+            "target void ratio e0 of the sample at 50 kPa, before cementation (within 0.01): the packing friction "
+            "is found by bisection over [0, 1], a whole packing per trial (0: --packing-friction instead)",
+            cli::closed(0, 3))
+      .real("--packing-friction", o.packing_friction, "",
+            "friction coefficient between the spheres while the walls pack them (lower: denser); the tests run "
+            "at 0.5",
+            cli::closed(0, 10))
       .real("--unbreakable-from", o.unbreakable_from, "%",
             "axial strain of the shear stage from which no bond breaks any more (Fig. 22); 100: never",
             cli::closed(0, 100))
@@ -101,7 +116,13 @@ bool parse(int argc, char** argv, Options& o) {
       .path("--out", o.out, "output directory (created if missing)")
       .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
                0L, 1000000000L);
-  return p.parse(argc, argv);
+  if (!p.parse(argc, argv)) return false;
+  for (std::size_t i = 0; i < o.confining.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.confining[i] == o.confining[j])
+        throw cli::UsageError("--confining: " + cli::format_number(o.confining[i]) +
+                              " Pa is given twice (each pressure once: its files are named by it)");
+  return true;
 }
 
 using dem::pi;
@@ -147,10 +168,11 @@ double cement(Simulation& s, const bondlaw::CementationParameters<double>& c) {
 
 struct Curve {
   double peak_q = 0, p_at_peak = 0, initial_stiffness = 0, residual_q = 0;
+  double residual_p = 0;  // the mean stress at the end: residual_q / residual_p, the critical-state ratio if reached
 };
 
-Curve run_content(Simulation s, const Options& o, double content) {
-  const std::string tag = std::to_string(int(std::lround(content * 10)));
+// One test of `content` at `confining` on a copy of the packed sample; its files are DIR/<test>_<tag>.csv.
+Curve run_content(Simulation s, const Options& o, double content, double confining, const std::string& tag) {
   if (content > 0) {
     bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
     c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, dem::candidate_pairs(s), dem::solids_volume(s));
@@ -167,8 +189,8 @@ Curve run_content(Simulation s, const Options& o, double content) {
   s.reset_profile();
   s.dt = o.time_step_fraction * s.critical_time_step();
   const bool unconfined = o.test == "unconfined";
-  const double lateral = unconfined ? 0.0 : o.confining;  // unconfined: the lateral walls push on nothing
-  consolidate(s, unconfined ? unconfined_seating : o.confining, 60000);
+  const double lateral = unconfined ? 0.0 : confining;  // unconfined: the lateral walls push on nothing
+  consolidate(s, unconfined ? unconfined_seating : confining, 60000);
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   // Axial strain per second: logarithmic (--strain, the walls slow down with H) or engineering (--axial-strain).
@@ -245,6 +267,7 @@ Curve run_content(Simulation s, const Options& o, double content) {
       }
       if (ea > 0.002 && c.initial_stiffness == 0) c.initial_stiffness = q / ea;
       c.residual_q = q;
+      c.residual_p = (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3;
     }
     if (i > 0 && i % progress_every == 0) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -277,19 +300,79 @@ Curve run_content(Simulation s, const Options& o, double content) {
   return c;
 }
 
+// The sample: a loose random packing compacted by the walls with
+// `friction` between the spheres (lower: denser), consolidated at 50 kPa,
+// then given the tests' friction 0.5 at the same stress.
+Simulation pack(const Options& o, double friction) {
+  std::mt19937_64 rng(o.seed);
+  Simulation s = dem::loose_packing(make_law(o, friction), int(o.spheres), density_scaling * density, rng);
+  s.dt = 0.2 * s.critical_time_step();
+  dem::compact(s, 0.5, 400000);
+  consolidate(s, 50e3, 100000);
+  s.law_ = make_law(o, 0.5);
+  consolidate(s, 50e3, 20000);
+  return s;
+}
+
+double void_ratio_of(const Simulation& s) { return 1 / dem::solid_fraction(s) - 1; }
+
+// --void-ratio: the packing friction by bisection (the void ratio grows
+// with it), a whole packing per trial, until the void ratio is within 0.005
+// of the target (12 trials at most; the closest within 0.01 is kept).
+Simulation pack_to_void_ratio(const Options& o) {
+  constexpr double tolerance = 0.005, accepted = 0.01;
+  const double target = o.void_ratio;
+  const auto trial = [&](double friction) {
+    Simulation s = pack(o, friction);
+    std::printf("  packing friction %.4f: void ratio %.4f\n", friction, void_ratio_of(s));
+    std::fflush(stdout);
+    return s;
+  };
+  double low = 0, high = 1;
+  Simulation best = trial(low);
+  if (void_ratio_of(best) >= target - accepted) {
+    if (void_ratio_of(best) <= target + accepted) return best;
+    throw std::runtime_error("--void-ratio " + cli::format_number(target) + ": the densest sample of " +
+                             std::to_string(o.spheres) + " spheres this procedure makes (packing friction 0) has e = " +
+                             cli::format_number(void_ratio_of(best)));
+  }
+  Simulation loose = trial(high);
+  if (void_ratio_of(loose) < target - accepted)
+    throw std::runtime_error("--void-ratio " + cli::format_number(target) + ": the loosest sample of " +
+                             std::to_string(o.spheres) + " spheres this procedure makes (packing friction 1) has e = " +
+                             cli::format_number(void_ratio_of(loose)));
+  if (std::abs(void_ratio_of(loose) - target) < std::abs(void_ratio_of(best) - target)) best = loose;
+  for (int i = 0; i < 12 && std::abs(void_ratio_of(best) - target) > tolerance; ++i) {
+    const double friction = 0.5 * (low + high);
+    Simulation s = trial(friction);
+    (void_ratio_of(s) < target ? low : high) = friction;
+    if (std::abs(void_ratio_of(s) - target) < std::abs(void_ratio_of(best) - target)) best = std::move(s);
+  }
+  if (std::abs(void_ratio_of(best) - target) > accepted)
+    throw std::runtime_error("--void-ratio " + cli::format_number(target) + ": the closest of 14 packings has e = " +
+                             cli::format_number(void_ratio_of(best)));
+  return best;
+}
+
 int run(const Options& o) {
   cli::require_writable_directory(o.out);
-  std::mt19937_64 rng(o.seed);
   if (o.test == "unconfined")
     std::printf("cemented_triaxial: %ld spheres, unconfined compression, Eb/Ep = %g, sigma_c = %g MPa, "
                 "sigma_t = %g MPa\n",
                 o.spheres, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
-  else
-    std::printf("cemented_triaxial: %ld spheres, confining %.0f kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
-                o.spheres, o.confining / 1e3, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
-  Simulation s = dem::loose_packing(make_law(o, 0.1), int(o.spheres), density_scaling * density, rng);
-  s.dt = 0.2 * s.critical_time_step();
+  else {
+    std::string pressures;
+    for (const double p : o.confining) {
+      if (!pressures.empty()) pressures += ", ";
+      pressures += cli::format_number(p / 1e3);
+    }
+    std::printf("cemented_triaxial: %ld spheres, confining %s kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
+                o.spheres, pressures.c_str(), o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
+  }
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
+    std::mt19937_64 rng(o.seed);
+    Simulation s = dem::loose_packing(make_law(o, 0.1), int(o.spheres), density_scaling * density, rng);
+    s.dt = 0.2 * s.critical_time_step();
     dem::compact(s, 1.0, o.profile_steps);
     const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
     std::printf("profile over %ld compaction steps: %.1f us per step, %zu pairs, %.2e contact-steps/s; law %.0f %%, "
@@ -298,25 +381,38 @@ int run(const Options& o) {
                 100 * s.seconds_law / total, 100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total);
     return 0;
   }
-  dem::compact(s, 0.5, 400000);  // friction 0.1 while packing: a medium-dense sample
-  consolidate(s, 50e3, 100000);
-  s.law_ = make_law(o, 0.5);
-  consolidate(s, 50e3, 20000);
-  std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82)\n",
-              (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, 1 / dem::solid_fraction(s) - 1);
-  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa\n");
+  // Friction 0.1 while packing (the default): a medium-dense sample; --void-ratio chooses it.
+  const Simulation s = o.void_ratio > 0 ? pack_to_void_ratio(o) : pack(o, o.packing_friction);
+  std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
+              (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
+  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa,final_q_over_p\n");
   // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
   cli::OutputFile summary(o.out + "/summary.csv");
+  // file_tag: the test's files are DIR/<test>_<file_tag>.csv and DIR/breakage_<file_tag>.csv; final_q_over_p:
+  // the stress ratio at the end of the shear stage (the sand's critical-state ratio when it has reached it).
   summary.print("test,content_percent,confining_kPa,void_ratio,spheres,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,"
-                "p_at_peak_kPa\n");
-  const double void_ratio = 1 / dem::solid_fraction(s) - 1;
-  for (double content : o.contents) {
-    const Curve c = run_content(s, o, content);
-    std::printf("%.2f,%.2f,%.2f,%.2f,%.2f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
-                c.p_at_peak / 1e3);
-    summary.print("%s,%g,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f\n", o.test.c_str(), content,
-                  o.test == "unconfined" ? 0.0 : o.confining / 1e3, void_ratio, o.spheres, c.peak_q / 1e3,
-                  c.initial_stiffness / 1e6, c.residual_q / 1e3, c.p_at_peak / 1e3);
+                "p_at_peak_kPa,file_tag,final_q_over_p\n");
+  const double void_ratio = void_ratio_of(s);
+  const bool unconfined = o.test == "unconfined";
+  // Unconfined: one test per content (no confining stress); several pressures: the pressure in the names.
+  const std::vector<double> pressures = unconfined ? std::vector<double>{0.0} : o.confining;
+  for (const double confining : pressures) {
+    if (pressures.size() > 1) std::printf("confining %g kPa\n", confining / 1e3);
+    for (const double content : o.contents) {
+      std::string tag = std::to_string(int(std::lround(content * 10)));
+      if (pressures.size() > 1) {
+        tag += '_';
+        tag += cli::format_number(confining / 1e3);
+        tag += "kPa";
+      }
+      const Curve c = run_content(s, o, content, confining, tag);
+      const double final_ratio = c.residual_q / c.residual_p;
+      std::printf("%.2f,%.2f,%.2f,%.2f,%.2f,%.3f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6,
+                  c.residual_q / 1e3, c.p_at_peak / 1e3, final_ratio);
+      summary.print("%s,%g,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f\n", o.test.c_str(), content, confining / 1e3,
+                    void_ratio, o.spheres, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
+                    c.p_at_peak / 1e3, tag.c_str(), final_ratio);
+    }
   }
   summary.close();
   return 0;

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #ifndef CEMENTED_TRIAXIAL_EXE
 #error "CEMENTED_TRIAXIAL_EXE must name the cemented_triaxial executable"
@@ -198,4 +199,52 @@ TEST_CASE("--axial-strain: the shear stage ends at (H0 - H)/H0 = the given %, as
   std::string line, last;
   while (std::getline(curve, line)) last = line;
   CHECK(std::stod(last.substr(0, last.find(','))) == doctest::Approx(0.025).epsilon(2e-3));
+}
+
+TEST_CASE("--void-ratio: the packing friction found by bisection gives e0 within 0.01; peaks grow with --confining") {
+  const std::string out = "void_ratio_test_output";
+  std::system(("mkdir -p " + out).c_str());
+  const double target = 1.0;  // 150 spheres: e0 in [0.89, 1.18] over packing frictions [0, 1]
+  int trials = 0;
+  double packed = 0;
+  const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) +
+                              " --spheres 150 --void-ratio 1.0 --contents 0,1 --confining 50e3,200e3 "
+                              "--shear-steps 8000 --strain 0.04 --out " + out;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  char line[1024];
+  while (std::fgets(line, sizeof line, pipe)) {
+    double friction, e;
+    if (std::sscanf(line, "  packing friction %lf: void ratio %lf", &friction, &e) == 2) ++trials;
+    std::sscanf(line, "packed at %*f kPa: void ratio %lf", &packed);
+  }
+  REQUIRE(pclose(pipe) == 0);
+  CHECK(trials >= 3);  // the two ends and at least one bisection
+  CHECK(std::abs(packed - target) <= 0.01);
+  // summary.csv: the same void ratio on every row; at each content the peak q and the mean stress at the
+  // peak grow with the confining stress (Fig. 18's envelopes), p above the confining stress.
+  std::ifstream summary(out + "/summary.csv");
+  std::string row;
+  std::getline(summary, row);
+  CHECK(row.find(",file_tag") != std::string::npos);
+  std::map<std::pair<int, int>, std::pair<double, double>> peak;  // (content, kPa) -> (q, p)
+  while (std::getline(summary, row)) {
+    double content, confining, e, q, p;
+    int spheres;
+    REQUIRE(std::sscanf(row.c_str(), "triaxial,%lf,%lf,%lf,%d,%lf,%*f,%*f,%lf", &content, &confining, &e, &spheres,
+                        &q, &p) == 6);
+    CHECK(std::abs(e - target) <= 0.01);
+    CHECK(p > confining);
+    peak[{int(content), int(confining)}] = {q, p};
+  }
+  REQUIRE(peak.size() == 4);
+  for (int content : {0, 1}) {
+    CHECK(peak[{content, 200}].first > peak[{content, 50}].first);
+    CHECK(peak[{content, 200}].second > peak[{content, 50}].second);
+  }
+  CHECK(peak[{1, 50}].first > peak[{0, 50}].first);
+  // A void ratio the procedure cannot make: an error that says what it can.
+  const std::string denser = std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 60 --void-ratio 0.4 --out " + out +
+                             " 2>&1 | grep -q 'the densest sample of 60 spheres this procedure makes'";
+  CHECK(std::system(denser.c_str()) == 0);
 }

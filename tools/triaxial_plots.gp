@@ -2,12 +2,21 @@
 set datafile separator ","
 set terminal pngcairo size 1100,460 font "sans,11"
 set output dir."/triaxial_curves.png"
-# What was run, from DIR/summary.csv (test, content, confining, void ratio, spheres, ...): the files and labels.
+# What was run, from DIR/summary.csv (test, content, confining, void ratio, spheres, ..., file tag): the
+# files and labels. Several confining stresses: each label names its pressure, and envelopes.png is drawn.
 summary = dir."/summary.csv"
 test = system("awk -F, 'NR == 2 { printf \"%s\", $1 }' ".summary)
-files = system("awk -F, 'NR > 1 { printf \"%d \", $2 * 10 + 0.5 }' ".summary)
-labels = system("awk -F, 'NR > 1 { if ($2 == 0) printf \"uncemented \"; else printf \"%g%% \", $2 }' ".summary)
-sample = system("awk -F, 'NR == 2 { printf \"%d spheres, e0 = %.3f\", $5, $4; if ($1 == \"triaxial\") printf \", %g kPa\", $3 }' ".summary)
+pressures = system("awk -F, 'NR > 1 && !seen[$3]++ { n++ } END { printf \"%d\", n }' ".summary) + 0
+# The file tags and labels of the rows `filter` selects (awk: "1" all, "$2 > 0" the cemented ones).
+files_of(filter) = system("awk -F, 'NR > 1 && ".filter." { printf \"%s \", $10 }' ".summary)
+labels_of(filter) = system("awk -F, -v several=".pressures." 'NR > 1 && ".filter." ".\
+  "{ c = ($2 == 0) ? \"uncemented\" : sprintf(\"%g%%\", $2); if (several > 1) c = c \", \" $3 \" kPa\"; ".\
+  "printf \"\\\"%s\\\" \", c }' ".summary)
+files = files_of("1")
+labels = labels_of("1")
+cemented_files = files_of("$2 > 0")  # the breakage files
+cemented_labels = labels_of("$2 > 0")
+sample = system("awk -F, -v several=".pressures." 'NR == 2 { printf \"%d spheres, e0 = %.3f\", $5, $4; if ($1 == \"triaxial\" && several == 1) printf \", %g kPa\", $3 }' ".summary)
 n = words(files)
 set multiplot layout 1,2 title (test eq "unconfined" ? "Unconfined compression" : "Drained triaxial compression")." (".sample."; cf. the paper's Fig. ".(test eq "unconfined" ? "17" : "10").")"
 set grid
@@ -28,8 +37,7 @@ unset multiplot
 
 set terminal pngcairo size 1100,460 font "sans,11"
 set output dir."/breakage_statistics.png"
-# The cemented contents only (their breakage files).
-first = (word(files, 1) eq "0") ? 2 : 1
+m = words(cemented_files)
 set multiplot layout 1,2 title "Bond breakage (".sample."; cf. the paper's Figs. 23 and 25)"
 set xlabel "f_n at breakage"
 set ylabel "share of broken bonds"
@@ -38,14 +46,14 @@ set xrange [0:1]
 set yrange [0:*]
 bin(x) = 0.05 * floor(x / 0.05) + 0.025
 array broken[n]
-do for [i=first:n] {
-  stats dir."/breakage_".word(files,i).".csv" every ::1 u 3 nooutput
+do for [i=1:m] {
+  stats dir."/breakage_".word(cemented_files,i).".csv" every ::1 u 3 nooutput
   broken[i] = STATS_records
 }
 set style fill transparent solid 0.5
 set boxwidth 0.045
-plot for [i=first:n] dir."/breakage_".word(files,i).".csv" every ::1 u (bin($3)):(1.0/broken[i]) smooth frequency \
-     w boxes title word(labels,i)
+plot for [i=1:m] dir."/breakage_".word(cemented_files,i).".csv" every ::1 u (bin($3)):(1.0/broken[i]) smooth frequency \
+     w boxes title word(cemented_labels,i)
 unset xrange
 unset yrange
 set size ratio 0.866
@@ -64,9 +72,9 @@ set arrow 1 from 0,0 to 1,0 nohead
 set arrow 2 from 1,0 to 0.5,0.866 nohead
 set arrow 3 from 0.5,0.866 to 0,0 nohead
 s(a,b,c) = a + b + c
-plot for [i=first:n] dir."/breakage_".word(files,i).".csv" every ::1 \
+plot for [i=1:m] dir."/breakage_".word(cemented_files,i).".csv" every ::1 \
        u (strcol(1) eq "coupled" ? 0.5*(2*$5+$6)/s($4,$5,$6) : NaN):(0.866*$6/s($4,$5,$6)) \
-       w p pt 7 ps 0.4 title "coupled, ".word(labels,i)
+       w p pt 7 ps 0.4 title "coupled, ".word(cemented_labels,i)
 unset multiplot
 
 # The energy budget of the shear stage (cemented_triaxial's CSV columns 5-13),
@@ -99,3 +107,19 @@ do for [i=1:n] {
        f every ::1 u ($1*100):($5*1e6) w l lw 2 lc rgb "black" title "boundary work"
 }
 unset multiplot
+
+# Several confining stresses (Fig. 18): the peak points in the p-q plane, a line per bond content.
+if (pressures > 1) {
+  set terminal pngcairo size 600,480 font "sans,11"
+  set output dir."/envelopes.png"
+  unset title
+  set title "Peak states (".sample."; cf. the paper's Fig. 18)"
+  contents = system("awk -F, 'NR > 1 && !seen[$2]++ { printf \"%s \", $2 }' ".summary)
+  set xlabel "mean stress p at the peak (kPa)"
+  set ylabel "peak deviator stress q (kPa)"
+  set key top left
+  set xrange [0:*]
+  set yrange [0:*]
+  plot for [c in contents] "< awk -F, 'NR > 1 && $2 == ".c."' ".summary u 9:6 w lp pt 7 lw 2 \
+       title (c + 0 == 0 ? "uncemented" : c."%")
+}

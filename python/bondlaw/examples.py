@@ -117,24 +117,31 @@ def bonded_pair(**options):
 def triaxial(out=None, progress=True, test="triaxial", **options):
     """Drained triaxial tests of the reference integrator
     (examples/cemented_triaxial): options as its command line (spheres=500,
-    contents=[0, 1, 3], confining=1e5, sigma_t=7e6, snapshots=[1, 5], ...).
-    Returns {content: {"curve": {column: array}, "breakage": {column: array},
-    "peak_q_kPa": float, and with snapshots "clusters", "bond_sizes"}} and "log"."""
-    contents = options.get("contents", [0, 1, 3])
+    contents=[0, 1, 3], confining=1e5 or a list [5e4, 1e5, 2e5], sigma_t=7e6,
+    snapshots=[1, 5], ...). Returns {content: {"curve": {column: array},
+    "breakage": {column: array}, "peak_q_kPa": float, "p_at_peak_kPa": float,
+    and with snapshots "clusters", "bond_sizes"}} and "log"; with several
+    confining stresses the keys are (content, confining [Pa]) pairs."""
     with tempfile.TemporaryDirectory() as scratch:
         directory = out or scratch
         lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=None,
                     progress=progress, description=f"cemented_triaxial --test {test}")
         result = {"log": lines}
-        for content in contents:
-            tag = str(int(round(float(content) * 10)))
+        with open(os.path.join(directory, "summary.csv"), newline="") as f:
+            summary = list(csv.DictReader(f))  # a row per test, with its files' tag (text: "10", "10_200kPa")
+        several = len({row["confining_kPa"] for row in summary}) > 1
+        for row in summary:
+            tag = row["file_tag"]
             entry = {"curve": read_csv(os.path.join(directory, f"{test}_{tag}.csv"))}
             for key, name in (("breakage", "breakage"), ("clusters", "clusters"), ("bond_sizes", "bond_sizes")):
                 path = os.path.join(directory, f"{name}_{tag}.csv")  # clusters, bond_sizes: with snapshots=[...]
                 if os.path.exists(path):
                     entry[key] = read_csv(path)
             entry["peak_q_kPa"] = float(np.nanmax(entry["curve"]["q_kPa"]))
-            result[float(content)] = entry
+            entry["p_at_peak_kPa"] = float(row["p_at_peak_kPa"])
+            content = float(row["content_percent"])
+            key = (content, float(row["confining_kPa"]) * 1e3) if several else content
+            result[key] = entry
     return result
 
 

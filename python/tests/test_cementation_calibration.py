@@ -112,6 +112,11 @@ def test_triaxial_from_python_and_ctrl_c_stops_it():
     assert curve["q_kPa"].max() > 0 and len(curve["axial_strain"]) > 3
     assert "breakage" in result[1.0]
     assert result[1.0]["peak_q_kPa"] == curve["q_kPa"].max()
+    # A confining-pressure list: one test per content and pressure, keyed by both.
+    both = bondlaw.examples.triaxial(spheres=40, contents=[0, 1], confining=[5e4, 2e5], shear_steps=300, strain=0.01,
+                                     progress=False)
+    assert set(both) == {"log", (0.0, 5e4), (1.0, 5e4), (0.0, 2e5), (1.0, 2e5)}
+    assert all(both[k]["p_at_peak_kPa"] > 0 for k in both if k != "log")
     ucs = bondlaw.examples.unconfined(spheres=40, contents=[0, 1], shear_steps=1000, strain=0.01, progress=False)
     assert np.isnan(ucs[1.0]["curve"]["volumetric_strain"]).all()  # the walls do not bound the sample
     assert ucs[1.0]["peak_q_kPa"] > 3 * ucs[0.0]["peak_q_kPa"]

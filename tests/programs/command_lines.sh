@@ -65,6 +65,16 @@ expect 2 "--time-step-fraction = 1.5 is out of range" -- "$triaxial" --time-step
 expect 2 "--chi-c-signs = 'minus' is not one of printed\|negative" -- "$triaxial" --chi-c-signs minus
 expect 2 "--defects = 1 is out of range; valid range: \[0, 1\)" -- "$triaxial" --defects 1
 expect 2 "--radius expects a number, got 'abc'" -- "$properties" --radius abc
+expect 2 "--confining: 1e\+05 Pa is given twice" -- "$triaxial" --confining 1e5,50e3,1e5
+expect 2 "--confining: 0 is out of range; valid range: \(0, 1e\+09\]" -- "$triaxial" --confining 50e3,0
+# A confining-pressure list: each content at each pressure on the one sample, files named by both.
+expect 0 "^confining 200 kPa" -- "$triaxial" --spheres 20 --contents 0,1 --confining 50e3,200e3 --shear-steps 20 \
+  --out pressures
+for tag in 0_50kPa 10_50kPa 0_200kPa 10_200kPa; do
+  [ -s pressures/triaxial_$tag.csv ] && [ -s pressures/breakage_$tag.csv ] || fail "--confining list: no files for $tag"
+  grep -q ",$tag," pressures/summary.csv || fail "--confining list: summary.csv has no row for $tag"
+done
+[ "$(wc -l <pressures/summary.csv)" -eq 5 ] || fail "--confining list: summary.csv has not 4 rows"
 # --shear-steps below 5 used to divide by zero (SIGFPE) in the progress report.
 for n in 1 3; do
   expect 0 "^0.00,[-0-9.]+,[-0-9.]+," -- "$triaxial" --spheres 20 --contents 0 --shear-steps $n --out steps_$n
