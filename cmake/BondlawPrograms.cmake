@@ -34,14 +34,16 @@ endfunction()
 # their contacts with the batched pass, which vectorizes only for AVX2 or
 # wider; compiled for this machine by default. Without FMA contraction their
 # results do not depend on the target (the same bits as the x86-64 baseline).
+# The default -march of such programs: native where the compiler takes it
+# (they are built where they run), else the compiler's default.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
 if(BONDLAW_HAVE_MARCH_NATIVE)
-  set(bondlaw_integrator_arch_default native)
+  set(bondlaw_native_arch_default native)
 else()
-  set(bondlaw_integrator_arch_default "")
+  set(bondlaw_native_arch_default "")
 endif()
-set(BONDLAW_INTEGRATOR_ARCH "${bondlaw_integrator_arch_default}" CACHE STRING
+set(BONDLAW_INTEGRATOR_ARCH "${bondlaw_native_arch_default}" CACHE STRING
     "-march for the reference integrator's programs (empty: the compiler's default target)")
 function(bondlaw_integrator_flags name)
   target_compile_options(${name} PRIVATE -ffp-contract=off)

@@ -153,6 +153,12 @@ struct KinematicsGather {
   alignas(64) T x2[3][size], v2[3][size], w2[3][size], r2[size];
 };
 
+// (Clang: where it cannot vectorize, at the x86-64 baseline, the loop stays
+// scalar; -Wpass-failed silenced as for the batched pass.)
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 template <class T>
 BONDLAW_NOINLINE void kinematics_of_gather(const KinematicsGather<T>& __restrict g, const KinematicsColumns<T> out,
                                            std::size_t first, std::size_t count, T dt) noexcept {
@@ -165,6 +171,9 @@ BONDLAW_NOINLINE void kinematics_of_gather(const KinematicsGather<T>& __restrict
     out.set(first + m, contact_kinematics(x1, v1, w1, g.r1[m], x2, v2, w2, g.r2[m], dt));
   }
 }
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 template <class T>
 BONDLAW_INLINE void put(T (&columns)[3][KinematicsGather<T>::size], std::size_t m, const Vec3<T>& v) noexcept {

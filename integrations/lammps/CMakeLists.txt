@@ -17,14 +17,7 @@ target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARN
 # build). native: this machine's vector units, where the batched bond step
 # vectorizes (the driver is built where it runs); empty: the compiler's default
 # (x86-64 baseline, where GCC leaves the batch scalar: ~2x slower per bond).
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-march=native BONDLAW_HAVE_MARCH_NATIVE)
-if(BONDLAW_HAVE_MARCH_NATIVE)
-  set(bondlaw_lammps_default_arch native)
-else()
-  set(bondlaw_lammps_default_arch "")
-endif()
-set(BONDLAW_LAMMPS_ARCH "${bondlaw_lammps_default_arch}" CACHE STRING
+set(BONDLAW_LAMMPS_ARCH "${bondlaw_native_arch_default}" CACHE STRING
     "-march for bond_style bondlaw (native: this machine; empty: compiler default)")
 # GCC's basic-block (SLP) vectorizer costs the inlined bond step ~100 of its
 # instructions here (docs/contact-law.md): off for the bond style.
