@@ -7,9 +7,10 @@
 // Optional OpenMP: kinematics, the law and the integration run in contiguous
 // chunks of contacts and spheres; each sphere sums its contacts' loads in
 // contact order (a per-sphere list of its contacts, made at each rebuild), so
-// results do not depend on the number of threads and equal a serial loop. The law keeps its energy budget (the energy
-// feature): Simulation::energy() balances the walls' work against the
-// elastic, kinetic and dissipated energies (docs/validation.md).
+// results do not depend on the number of threads and equal a serial loop.
+// The law keeps its energy budget (the energy feature): Simulation::energy()
+// balances the walls' work against the elastic, kinetic and dissipated
+// energies (docs/validation.md).
 #pragma once
 
 #include <bondlaw/bondlaw.hpp>
