@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -52,7 +53,7 @@ struct Options {
   std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
   double unbreakable_from = 100;        // axial strain [%] from which every bond is unbreakable (Fig. 22)
   double void_ratio = 0;                // > 0: the sample's void ratio at 50 kPa, by the packing friction
-  double packing_friction = 0.1;        // the friction while packing (unless --void-ratio chooses it)
+  std::optional<double> packing_friction;  // the friction while packing (default 0.1, or --void-ratio's)
   std::string out = ".";
 };
 
@@ -106,7 +107,7 @@ bool parse(int argc, char** argv, Options& o) {
       .real("--packing-friction", o.packing_friction, "",
             "friction coefficient between the spheres while the walls pack them (lower: denser); the tests run "
             "at 0.5",
-            cli::closed(0, 10))
+            cli::closed(0, 10), "0.1 (a medium-dense sample), or what --void-ratio finds")
       .real("--unbreakable-from", o.unbreakable_from, "%",
             "axial strain of the shear stage from which no bond breaks any more (Fig. 22); 100: never",
             cli::closed(0, 100))
@@ -117,6 +118,8 @@ bool parse(int argc, char** argv, Options& o) {
       .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
                0L, 1000000000L);
   if (!p.parse(argc, argv)) return false;
+  if (o.void_ratio > 0 && o.packing_friction)
+    throw cli::UsageError("--void-ratio and --packing-friction both choose the packing friction: give one");
   for (std::size_t i = 0; i < o.confining.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (o.confining[i] == o.confining[j])
@@ -382,7 +385,7 @@ int run(const Options& o) {
     return 0;
   }
   // Friction 0.1 while packing (the default): a medium-dense sample; --void-ratio chooses it.
-  const Simulation s = o.void_ratio > 0 ? pack_to_void_ratio(o) : pack(o, o.packing_friction);
+  const Simulation s = o.void_ratio > 0 ? pack_to_void_ratio(o) : pack(o, o.packing_friction.value_or(0.1));
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
   std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa,final_q_over_p\n");
@@ -406,7 +409,8 @@ int run(const Options& o) {
         tag += "kPa";
       }
       const Curve c = run_content(s, o, content, confining, tag);
-      const double final_ratio = c.residual_q / c.residual_p;
+      const double final_ratio =  // nan where nothing bears on the walls any more
+          c.residual_p > 0 ? c.residual_q / c.residual_p : std::numeric_limits<double>::quiet_NaN();
       std::printf("%.2f,%.2f,%.2f,%.2f,%.2f,%.3f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6,
                   c.residual_q / 1e3, c.p_at_peak / 1e3, final_ratio);
       summary.print("%s,%g,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f\n", o.test.c_str(), content, confining / 1e3,

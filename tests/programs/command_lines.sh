@@ -66,6 +66,9 @@ expect 2 "--chi-c-signs = 'minus' is not one of printed\|negative" -- "$triaxial
 expect 2 "--defects = 1 is out of range; valid range: \[0, 1\)" -- "$triaxial" --defects 1
 expect 2 "--radius expects a number, got 'abc'" -- "$properties" --radius abc
 expect 2 "--confining: 1e\+05 Pa is given twice" -- "$triaxial" --confining 1e5,50e3,1e5
+expect 2 "--void-ratio and --packing-friction both choose the packing friction" -- \
+  "$triaxial" --void-ratio 0.9 --packing-friction 0.2
+expect 2 "--void-ratio = 4 is out of range; valid range: \[0, 3\]" -- "$triaxial" --void-ratio 4
 expect 2 "--confining: 0 is out of range; valid range: \(0, 1e\+09\]" -- "$triaxial" --confining 50e3,0
 # A confining-pressure list: each content at each pressure on the one sample, files named by both.
 expect 0 "^confining 200 kPa" -- "$triaxial" --spheres 20 --contents 0,1 --confining 50e3,200e3 --shear-steps 20 \
