@@ -144,8 +144,8 @@ namespace detail {
 
 // A block of contacts' sphere data gathered into columns, so that the
 // arithmetic runs in a loop of its own over contiguous data: it vectorizes
-// (one loop that gathers and computes does not; 19 against 7 ns per contact
-// on AVX-512, docs/performance.md).
+// (one loop that gathers and computes does not: 19.5 against 9.2 ns per
+// contact, 8000 contacts in cache, AVX-512, docs/performance.md).
 template <class T>
 struct KinematicsGather {
   static constexpr std::size_t size = 128;
@@ -191,7 +191,7 @@ BONDLAW_INLINE void put(T (&columns)[3][KinematicsGather<T>::size], std::size_t 
 template <class T, class Index, class Wrap = NoWrap>
 void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<T>& spheres,
                             StridedScalars<const Index> sphere1, StridedScalars<const Index> sphere2, std::size_t first,
-                            std::size_t last, T dt, Wrap&& wrap = Wrap{}) noexcept {
+                            std::size_t last, T dt, Wrap&& wrap = Wrap{}) {
   detail::KinematicsGather<T> g;
   constexpr std::size_t block = detail::KinematicsGather<T>::size;
   for (std::size_t start = first; start < last; start += block) {
