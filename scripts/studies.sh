@@ -58,7 +58,8 @@ friction_for() {  # e0 seed -> friction on stdout
   if [ ! -s "$file" ]; then
     local log="$out/packing_$1_$2.log"
     "$EXE" --spheres "$spheres" --seed "$2" --void-ratio "$1" --contents 0 --shear-steps 1 \
-           --out "$out/packing_$1_$2.run" >"$log" 2>&1 || { echo "studies: no packing for e0 = $1, seed $2:" >&2; tail -2 "$log" >&2; exit 1; }
+           --out "$out/packing_$1_$2.run" >"$log" 2>&1 ||
+      { echo "studies: no packing for e0 = $1, seed $2:" >&2; tail -2 "$log" >&2; exit 1; }
     # The trial kept is the one whose void ratio the program then reports.
     local e
     e=$(sed -n 's/^packed at .* void ratio \([0-9.]*\).*/\1/p' "$log")
@@ -83,7 +84,8 @@ while IFS='|' read -r name figure sample factor options; do
     t0=$(date +%s)
     # shellcheck disable=SC2086
     "$EXE" --spheres "$spheres" --seed "$seed" --packing-friction "$friction" --shear-steps $((shear_steps * factor)) \
-           $options --out "$dir" >"$dir/log.txt" 2>&1 || { echo "studies: $name seed $seed failed:" >&2; tail -3 "$dir/log.txt" >&2; exit 1; }
+           $options --out "$dir" >"$dir/log.txt" 2>&1 ||
+      { echo "studies: $name seed $seed failed:" >&2; tail -3 "$dir/log.txt" >&2; exit 1; }
     echo "$figure" >"$dir/figure"
     touch "$dir/done"
     ran=$((ran + 1))
@@ -96,7 +98,8 @@ done <<<"$tests"
 # Mean and spread over the seeds, per test, content and confining stress (every finished test, ONLY or not).
 summary="$out/studies_summary.csv"
 {
-  echo "test,figure,content_percent,confining_kPa,seeds,void_ratio_mean,peak_q_mean,peak_q_spread,initial_stiffness_mean,initial_stiffness_spread,final_q_mean,final_q_spread,p_at_peak_mean,final_q_over_p_mean"
+  printf '%s' "test,figure,content_percent,confining_kPa,seeds,void_ratio_mean,peak_q_mean,peak_q_spread,"
+  printf '%s\n' "initial_stiffness_mean,initial_stiffness_spread,final_q_mean,final_q_spread,p_at_peak_mean,final_q_over_p_mean"
   while IFS='|' read -r name figure sample factor options; do
     for seed in $seeds; do
       if [ -f "$out/$name/seed$seed/done" ]; then
@@ -105,7 +108,8 @@ summary="$out/studies_summary.csv"
     done
   done <<<"$all_tests" | awk -F'|' '
     { split($3, c, ","); key = $1 "," $2 "," c[2] "," c[3]; if (!(key in n)) order[++keys] = key
-      n[key]++; e[key] += c[4]; mean(key, "q", c[6]); mean(key, "k", c[7]); mean(key, "r", c[8]); p[key] += c[9]; s[key] += c[11] }
+      n[key]++; e[key] += c[4]; p[key] += c[9]; s[key] += c[11]
+      mean(key, "q", c[6]); mean(key, "k", c[7]); mean(key, "r", c[8]) }
     function mean(k, what, v) { sum[k, what] += v; if (!((k, what) in lo) || v < lo[k, what]) lo[k, what] = v
                                 if (!((k, what) in hi) || v > hi[k, what]) hi[k, what] = v }
     END { for (i = 1; i <= keys; i++) { k = order[i]; m = n[k]

@@ -151,7 +151,7 @@ TEST_CASE_TEMPLATE("kinematics from AoS records, interleaved triples and SoA col
   CHECK(from_triples.dt == T(2) * dt);
   CHECK(same_bits(from_triples.get(n - 1), s.expected(n - 1, T(2) * dt)));
 
-  // By ranges, as threads would split the contacts (blocks of 128 inside: 273 = 2 x 128 + 17), an empty one too.
+  // By ranges, as threads would split the contacts: [100, 229) is one 128-contact block and one more, an empty one too.
   bondlaw::KinematicsArrays<T> by_ranges(n);
   by_ranges.dt = dt;
   for (const auto& [first, last] : {std::pair<std::size_t, std::size_t>{0, 100}, {100, 100}, {100, 229}, {229, n}})

@@ -16,7 +16,8 @@ files = files_of("1")
 labels = labels_of("1")
 cemented_files = files_of("$2 > 0")  # the breakage files
 cemented_labels = labels_of("$2 > 0")
-sample = system("awk -F, -v several=".pressures." 'NR == 2 { printf \"%d spheres, e0 = %.3f\", $5, $4; if ($1 == \"triaxial\" && several == 1) printf \", %g kPa\", $3 }' ".summary)
+sample = system("awk -F, -v several=".pressures." 'NR == 2 { printf \"%d spheres, e0 = %.3f\", $5, $4; ".\
+  "if ($1 == \"triaxial\" && several == 1) printf \", %g kPa\", $3 }' ".summary)
 n = words(files)
 set multiplot layout 1,2 title (test eq "unconfined" ? "Unconfined compression" : "Drained triaxial compression")." (".sample."; cf. the paper's Fig. ".(test eq "unconfined" ? "17" : "10").")"
 set grid
