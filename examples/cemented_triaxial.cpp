@@ -303,13 +303,19 @@ Curve run_content(Simulation s, const Options& o, double content, double confini
   return c;
 }
 
-// The sample: a loose random packing compacted by the walls with
-// `friction` between the spheres (lower: denser), consolidated at 50 kPa,
-// then given the tests' friction 0.5 at the same stress.
-Simulation pack(const Options& o, double friction) {
+// The loose random packing of the seed, `friction` between the spheres, its time step set.
+Simulation loose_sample(const Options& o, double friction) {
   std::mt19937_64 rng(o.seed);
   Simulation s = dem::loose_packing(make_law(o, friction), int(o.spheres), density_scaling * density, rng);
   s.dt = 0.2 * s.critical_time_step();
+  return s;
+}
+
+// The sample: the loose packing compacted by the walls with `friction`
+// between the spheres (lower: denser), consolidated at 50 kPa, then given
+// the tests' friction 0.5 at the same stress.
+Simulation pack(const Options& o, double friction) {
+  Simulation s = loose_sample(o, friction);
   dem::compact(s, 0.5, 400000);
   consolidate(s, 50e3, 100000);
   s.law_ = make_law(o, 0.5);
@@ -373,9 +379,7 @@ int run(const Options& o) {
                 o.spheres, pressures.c_str(), o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
   }
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
-    std::mt19937_64 rng(o.seed);
-    Simulation s = dem::loose_packing(make_law(o, 0.1), int(o.spheres), density_scaling * density, rng);
-    s.dt = 0.2 * s.critical_time_step();
+    Simulation s = loose_sample(o, 0.1);
     dem::compact(s, 1.0, o.profile_steps);
     const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
     std::printf("profile over %ld compaction steps: %.1f us per step, %zu pairs, %.2e contact-steps/s; law %.0f %%, "

@@ -78,7 +78,7 @@ class Simulation {
   // Physics.
   Law law_;
   std::vector<Sphere> spheres;
-  std::vector<Law::Bond> bonds;
+  std::vector<Law::Bond> bonds;  // as formed (Pair::bond indexes it); the stepped constants are in `contacts`
   std::vector<Pair> pairs;
   bondlaw::ContactArrays<double, Law::features> contacts;  // contact c: pairs[c]'s state and bond constants
   std::vector<BreakageRecord> breakages;
@@ -230,11 +230,15 @@ class Simulation {
     for (std::size_t c = 0; c < pairs.size(); ++c) n += intact_bond(c);
     return n;
   }
-  // From now on no bond breaks (Fig. 22's experiment).
+  // From now on no bond breaks (Fig. 22's experiment): the stepped constants
+  // change; `bonds` keeps the bonds as they were formed.
   void make_bonds_unbreakable() {
-    for (Law::Bond& b : bonds) b.breakable = false;
     for (std::size_t c = 0; c < pairs.size(); ++c)
-      if (pairs[c].bond >= 0) contacts.set_bond(c, bonds[std::size_t(pairs[c].bond)]);
+      if (pairs[c].bond >= 0) {
+        Law::Bond b = contacts.bond(c);
+        b.breakable = false;
+        contacts.set_bond(c, b);
+      }
   }
 
  private:
@@ -260,34 +264,27 @@ class Simulation {
     const V size = high - low;
     const int nx = std::max(1, int(size.x / cell)), ny = std::max(1, int(size.y / cell)), nz = std::max(1, int(size.z / cell));
     const std::size_t cell_count = std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
-    const auto cell_of = [&](const V& x) {
-      const int cx = std::clamp(int((x.x - low.x) / size.x * nx), 0, nx - 1);
-      const int cy = std::clamp(int((x.y - low.y) / size.y * ny), 0, ny - 1);
-      const int cz = std::clamp(int((x.z - low.z) / size.z * nz), 0, nz - 1);
-      return std::array<int, 3>{cx, cy, cz};
-    };
-    // Spheres by cell (counting sort: each cell's spheres in increasing index).
-    std::vector<std::uint32_t> start(cell_count + 1, 0), members(spheres.size());
-    std::vector<std::uint32_t> home(spheres.size());
-    for (std::uint32_t i = 0; i < spheres.size(); ++i) {
-      const auto c = cell_of(spheres[i].x);
-      home[i] = std::uint32_t((std::size_t(c[2]) * ny + c[1]) * nx + c[0]);
-      ++start[home[i] + 1];
+    std::vector<std::array<int, 3>> cell_of(spheres.size());
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      const V& x = spheres[i].x;
+      cell_of[i] = {std::clamp(int((x.x - low.x) / size.x * nx), 0, nx - 1),
+                    std::clamp(int((x.y - low.y) / size.y * ny), 0, ny - 1),
+                    std::clamp(int((x.z - low.z) / size.z * nz), 0, nz - 1)};
     }
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    {
-      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::uint32_t i = 0; i < spheres.size(); ++i) members[fill[home[i]]++] = i;
-    }
+    const auto cell_index = [&](int x, int y, int z) { return (std::size_t(z) * ny + y) * nx + x; };
+    // Spheres by cell, each cell's in increasing index.
+    std::vector<std::uint32_t> start, members;
+    const auto home = [&](std::size_t i) { return cell_index(cell_of[i][0], cell_of[i][1], cell_of[i][2]); };
+    bucket(cell_count, spheres.size(), home, start, members);
     found_.clear();
     for (std::uint32_t i = 0; i < spheres.size(); ++i) {
-      const auto c = cell_of(spheres[i].x);
+      const auto& c = cell_of[i];
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
             if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) continue;
-            const std::size_t n = (std::size_t(z) * ny + y) * nx + x;
+            const std::size_t n = cell_index(x, y, z);
             for (std::uint32_t m = start[n]; m < start[n + 1]; ++m) {
               const std::uint32_t j = members[m];
               if (j <= i) continue;
@@ -325,21 +322,26 @@ class Simulation {
     pairs = std::move(next);
     contacts.gather(from_);
     // Each sphere's contacts, in contact order (2 c + 0: its sphere 1, 2 c + 1: its sphere 2).
-    contacts_of_start_.assign(spheres.size() + 1, 0);
-    for (const Pair& p : pairs) ++contacts_of_start_[p.i + 1], ++contacts_of_start_[p.j + 1];
-    std::partial_sum(contacts_of_start_.begin(), contacts_of_start_.end(), contacts_of_start_.begin());
-    contacts_of_.resize(2 * pairs.size());
-    {
-      std::vector<std::uint32_t> fill(contacts_of_start_.begin(), contacts_of_start_.end() - 1);
-      for (std::uint32_t c = 0; c < pairs.size(); ++c) {
-        contacts_of_[fill[pairs[c].i]++] = 2 * c;
-        contacts_of_[fill[pairs[c].j]++] = 2 * c + 1;
-      }
-    }
+    bucket(spheres.size(), 2 * pairs.size(),
+           [&](std::size_t m) { return std::size_t(m & 1 ? pairs[m / 2].j : pairs[m / 2].i); }, contacts_of_start_,
+           contacts_of_);
     reference_.resize(spheres.size());
     for (std::size_t i = 0; i < spheres.size(); ++i) reference_[i] = spheres[i].x;
   }
   static std::uint64_t key(std::uint32_t i, std::uint32_t j) { return (std::uint64_t(i) << 32) | j; }
+
+  // Items [0, count) by bucket (a counting sort): bucket b's items are
+  // members[start[b] .. start[b + 1]), in increasing item order.
+  template <class BucketOf>
+  static void bucket(std::size_t buckets, std::size_t count, BucketOf&& bucket_of, std::vector<std::uint32_t>& start,
+                     std::vector<std::uint32_t>& members) {
+    start.assign(buckets + 1, 0);
+    for (std::size_t m = 0; m < count; ++m) ++start[bucket_of(m) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    members.resize(count);
+    for (std::size_t m = 0; m < count; ++m) members[fill[bucket_of(m)]++] = std::uint32_t(m);
+  }
 
   // A contact's cumulative dissipated and released energy, into a budget.
   static void add_dissipation(EnergyBudget& b, const Law::State& s) {
