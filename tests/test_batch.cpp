@@ -244,6 +244,27 @@ TEST_CASE_TEMPLATE("SoA storage follows a neighbour list: grow, append, erase, p
   check_storage_operations<T, bondlaw::minimal_bonded>();
 }
 
+// A host with no contacts yet (a sample without bonds in LAMMPS: bond_style
+// bondlaw's copy of an empty bond list) views and steps empty storage.
+TEST_CASE_TEMPLATE("empty storage, never sized: views of null columns, a batch of none", T, float, double) {
+  bondlaw::ContactArrays<T, bondlaw::full_model_with_energy> contacts;
+  bondlaw::LoadArrays<T> loads;
+  bondlaw::KinematicsArrays<T> kinematics;
+  const auto c = contacts.view();
+  CHECK(c.size == 0);
+  CHECK(c.states.shear_force[0] == nullptr);
+  CHECK(c.bonds.normal_stiffness == nullptr);
+  CHECK(loads.view().force[0] == nullptr);
+  CHECK(kinematics.view().overlap == nullptr);
+  std::size_t events = 0;
+  bondlaw::step_batch(bondlaw::ContactLaw<T, bondlaw::full_model_with_energy>{}, c, kinematics.view(), loads.view(),
+                      nullptr, [&](std::size_t, const auto&) { ++events; });
+  CHECK(events == 0);
+  contacts.resize(3);  // and it grows from there
+  CHECK(contacts.view().size == 3);
+  CHECK(contacts.view().states.shear_force[0] != nullptr);
+}
+
 TEST_CASE_TEMPLATE("kinematics storage: one dt per batch, taken from the first contact and checked", T, float,
                    double) {
   bondlaw::KinematicsArrays<T> k(3);

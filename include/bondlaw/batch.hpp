@@ -356,8 +356,13 @@ class StaggeredColumns {
   StaggeredColumns() = default;
   // sizes[c] elements for column c (0: not allocated, a null column).
   StaggeredColumns(const std::vector<std::size_t>& sizes, int first_line) { place(sizes, first_line); }
-  T* column(std::size_t c) noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
-  const T* column(std::size_t c) const noexcept { return offset_[c] == none ? nullptr : storage_.data() + offset_[c]; }
+  // Null for a column not allocated, and for every column of a storage never placed (empty arrays).
+  T* column(std::size_t c) noexcept {
+    return c >= offset_.size() || offset_[c] == none ? nullptr : storage_.data() + offset_[c];
+  }
+  const T* column(std::size_t c) const noexcept {
+    return c >= offset_.size() || offset_[c] == none ? nullptr : storage_.data() + offset_[c];
+  }
   std::size_t columns() const noexcept { return offset_.size(); }
   // Calls f(column) for each allocated column (elements of T), in order.
   template <class Each>
