@@ -28,6 +28,7 @@
 #include "cli/options.hpp"
 #include "cli/output.hpp"
 #include "dem/dem.hpp"
+#include "dem/lammps_data.hpp"
 #include "dem/sample.hpp"
 #include "dem/snapshot.hpp"
 
@@ -55,6 +56,7 @@ struct Options {
   double void_ratio = 0;                // > 0: the sample's void ratio at 50 kPa, by the packing friction
   std::optional<double> packing_friction;  // the friction while packing (default 0.1, or --void-ratio's)
   std::string out = ".";
+  std::string lammps_packing;  // non-empty: the packed sample written there for in.cemented_triaxial
 };
 
 // Returns false after --help.
@@ -115,6 +117,9 @@ bool parse(int argc, char** argv, Options& o) {
               "signs of C2 and C3 in Eq. 10a: printed, exp(C2 m) n^C3, or negative, exp(-C2 m) n^-C3",
               {"printed", "negative"})
       .path("--out", o.out, "output directory (created if missing)")
+      .path("--lammps-packing", o.lammps_packing,
+            "also write the packed sample (50 kPa, before cementation) as DIR/packing.data and DIR/packing.in for "
+            "LAMMPS (integrations/lammps/in.cemented_triaxial)")
       .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
                0L, 1000000000L);
   if (!p.parse(argc, argv)) return false;
@@ -191,6 +196,7 @@ Curve run_content(Simulation s, const Options& o, double content, double confini
   }
   s.reset_profile();
   s.dt = o.time_step_fraction * s.critical_time_step();
+  std::printf("  time step %.17g s\n", s.dt);  // what in.cemented_triaxial takes as -var dt to compare
   const bool unconfined = o.test == "unconfined";
   const double lateral = unconfined ? 0.0 : confining;  // unconfined: the lateral walls push on nothing
   consolidate(s, unconfined ? unconfined_seating : confining, 60000);
@@ -363,8 +369,34 @@ Simulation pack_to_void_ratio(const Options& o) {
   return best;
 }
 
+// --lammps-packing: the sample as in.cemented_triaxial reads it (integrations/lammps/README.md):
+// DIR/packing.data (sphere i is atom i + 1; room for 16 bonds per atom) and DIR/packing.in (the walls,
+// pair granular's coefficients from Table 1 at the mean radius, a time step for the uncemented packing).
+void write_lammps_packing(const Simulation& s, const Options& o) {
+  cli::OutputFile data(o.lammps_packing + "/packing.data");
+  data.print("packed sample by bondlaw cemented_triaxial: %ld spheres, seed %u, void ratio %.4f, at 50 kPa\n\n",
+             o.spheres, o.seed, void_ratio_of(s));
+  data.print("%zu atoms\n0 bonds\n1 atom types\n1 bond types\n16 extra bond per atom\n\n", s.spheres.size());
+  dem::print_lammps_box(data, s);
+  dem::print_lammps_atoms(data, s, density_scaling * density);
+  data.close();
+  cli::OutputFile in(o.lammps_packing + "/packing.in");
+  in.print("# written by cemented_triaxial --lammps-packing: include after read_data\n");
+  in.print("variable xlo equal %.17g\nvariable xhi equal %.17g\n", s.low.x, s.high.x);
+  in.print("variable ylo equal %.17g\nvariable yhi equal %.17g\n", s.low.y, s.high.y);
+  in.print("variable zlo equal %.17g\nvariable zhi equal %.17g\n", s.low.z, s.high.z);
+  in.print("variable packing_dt equal %.17g\n", o.time_step_fraction * s.critical_time_step());
+  in.print("variable youngs equal %.17g\n", s.law_.particle()->youngs_modulus);
+  in.print("variable skin equal %.17g\n", s.skin);
+  dem::print_pair_granular_variables(in, s);
+  in.close();
+  std::printf("LAMMPS packing written to %s/packing.data and %s/packing.in\n", o.lammps_packing.c_str(),
+              o.lammps_packing.c_str());
+}
+
 int run(const Options& o) {
   cli::require_writable_directory(o.out);
+  if (!o.lammps_packing.empty()) cli::require_writable_directory(o.lammps_packing);
   if (o.test == "unconfined")
     std::printf("cemented_triaxial: %ld spheres, unconfined compression, Eb/Ep = %g, sigma_c = %g MPa, "
                 "sigma_t = %g MPa\n",
@@ -392,6 +424,7 @@ int run(const Options& o) {
   const Simulation s = o.void_ratio > 0 ? pack_to_void_ratio(o) : pack(o, o.packing_friction.value_or(0.1));
   std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
+  if (!o.lammps_packing.empty()) write_lammps_packing(s, o);
   std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa,final_q_over_p\n");
   // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
   cli::OutputFile summary(o.out + "/summary.csv");

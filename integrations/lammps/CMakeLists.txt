@@ -9,7 +9,7 @@ if(NOT LAMMPS_FOUND OR NOT MPI_FOUND)
 endif()
 find_program(BONDLAW_MPIEXEC NAMES mpirun mpiexec)
 
-add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp)
+add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp fix_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -41,6 +41,7 @@ if(OpenMP_CXX_FOUND)
 endif()
 
 if(BONDLAW_BUILD_TESTS)
+  set_directory_properties(PROPERTIES LABELS lammps)  # ctest -L lammps
   set(deck_dir ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME lammps_unbonded_pair
            COMMAND bash ${deck_dir}/tests/unbonded_pair.sh $<TARGET_FILE:lmp_bondlaw> ${deck_dir}/in.unbonded_pair
@@ -65,6 +66,12 @@ if(BONDLAW_BUILD_TESTS)
                        ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_${name})
       set_tests_properties(lammps_${name} PROPERTIES TIMEOUT 300)
     endforeach()
+    if(TARGET cemented_triaxial)
+      add_test(NAME lammps_triaxial
+               COMMAND bash ${deck_dir}/tests/triaxial.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:cemented_triaxial>
+                       ${deck_dir}/in.cemented_triaxial ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_triaxial)
+      set_tests_properties(lammps_triaxial PROPERTIES TIMEOUT 300)
+    endif()
     add_test(NAME lammps_input_errors
              COMMAND bash ${deck_dir}/tests/input_errors.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
                      ${CMAKE_CURRENT_BINARY_DIR}/test_input_errors)

@@ -169,6 +169,8 @@ ComputeBondlawLocal::ComputeBondlawLocal(LAMMPS *lmp, int narg, char **arg) : Co
   }
   local_flag = 1;
   size_local_cols = values_.size() == 1 ? 0 : int(values_.size());
+  scalar_flag = 1;
+  extscalar = 1;
 }
 
 ComputeBondlawLocal::~ComputeBondlawLocal() = default;
@@ -230,6 +232,14 @@ void ComputeBondlawLocal::compute_local() {
   size_local_rows = rows;
   vector_local = values_.size() == 1 ? storage_.data() : nullptr;
   array_local = values_.size() == 1 ? nullptr : rows_.data();
+}
+
+double ComputeBondlawLocal::compute_scalar() {
+  invoked_scalar = update->ntimestep;
+  if (auto *style = dynamic_cast<BondBondlaw *>(force->bond)) style->store_records();
+  const double mine = count_or_fill(false);
+  MPI_Allreduce(&mine, &scalar, 1, MPI_DOUBLE, MPI_SUM, world);
+  return scalar;
 }
 
 double ComputeBondlawLocal::memory_usage() { return double(storage_.size() * sizeof(double)); }

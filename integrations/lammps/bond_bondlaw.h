@@ -262,12 +262,15 @@ class FixBondlawPrune : public Fix {
 //   fn fs2 fr2 ft2  Eq. 13's terms now (fn in (0, 1) intact; fs2 + fr2 + ft2 = 1 breaks)
 //   sum           fs2 + fr2 + ft2
 //   energy        the bond's elastic energy [J] (as single() and the style's energy)
+// Its global scalar (c_ID in thermo and variables): the number of rows over
+// every rank, the group's intact bonds.
 class ComputeBondlawLocal : public Compute {
  public:
   ComputeBondlawLocal(LAMMPS *lmp, int narg, char **arg);
   ~ComputeBondlawLocal() override;
   void init() override;
   void compute_local() override;
+  double compute_scalar() override;
   double memory_usage() override;
 
  private:

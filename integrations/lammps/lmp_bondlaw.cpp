@@ -1,5 +1,5 @@
-// lmp_bondlaw: a LAMMPS executable with bond_style bondlaw and the
-// bondlaw/cement command registered.
+// lmp_bondlaw: a LAMMPS executable with bond_style bondlaw, the
+// bondlaw/cement command and the bondlaw/walls and bondlaw/leapfrog fixes registered.
 // Debian's LAMMPS has no PLUGIN package, so the style is added to the
 // bond-style map of a LAMMPS instance built here, which then reads its input
 // as lmp does (-in FILE, -var, -log, ...).
@@ -9,13 +9,21 @@
 
 #include "bond_bondlaw.h"
 #include "cement_bondlaw.h"
+#include "fix_bondlaw.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
+#include "modify.h"
 
 namespace {
 LAMMPS_NS::Bond *make_bondlaw(LAMMPS_NS::LAMMPS *lmp) { return new LAMMPS_NS::BondBondlaw(lmp); }
 LAMMPS_NS::Command *make_cement(LAMMPS_NS::LAMMPS *lmp) { return new LAMMPS_NS::CementBondlaw(lmp); }
+LAMMPS_NS::Fix *make_walls(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
+  return new LAMMPS_NS::FixBondlawWalls(lmp, narg, arg);
+}
+LAMMPS_NS::Fix *make_leapfrog(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
+  return new LAMMPS_NS::FixBondlawLeapfrog(lmp, narg, arg);
+}
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -24,6 +32,8 @@ int main(int argc, char **argv) {
     auto *lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
     (*lmp->force->bond_map)["bondlaw"] = &make_bondlaw;
     (*lmp->input->command_map)["bondlaw/cement"] = &make_cement;
+    (*lmp->modify->fix_map)["bondlaw/walls"] = &make_walls;
+    (*lmp->modify->fix_map)["bondlaw/leapfrog"] = &make_leapfrog;
     lmp->input->file();
     delete lmp;
   }

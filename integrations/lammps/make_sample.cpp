@@ -21,6 +21,7 @@
 #include "cli/options.hpp"
 #include "cli/output.hpp"
 #include "dem/dem.hpp"
+#include "dem/lammps_data.hpp"
 #include "dem/sample.hpp"
 
 namespace {
@@ -93,28 +94,8 @@ int run(const Options &o) {
   });
 
   const double R = sim.mean_radius();
-  const auto &pp = sim.law_.particle().values();
-  const double kn = bondlaw::particle_normal_stiffness(pp.youngs_modulus, R), kt = kn / pp.stiffness_ratio;
-  const double Rc = bondlaw::contact_radius(pp.contact_size_factor, R);
-  // pair granular's rolling spring acts on R_eff (dtheta) with R_eff = R/2 for equal spheres, and its
-  // torque is R_eff times the rolling force: k_roll = Kr,p / R_eff^2, mu_roll = (0.25 f_c Rc) / R_eff.
-  const double R_eff = R / 2, k_roll = bondlaw::particle_rolling_stiffness(kn, Rc) / (R_eff * R_eff);
-  const double mu_roll = 0.25 * pp.crushing_factor * Rc / R_eff;
-  const double k_twist = bondlaw::particle_twisting_stiffness(kt, Rc), mu_twist = 0.65 * pp.friction * Rc;
-
-  // Sample coordinates: the box the walls left, padded so that LAMMPS's fixed boundaries hold every sphere.
-  const double pad = 4 * R;
-  const auto print_atoms = [&](cli::OutputFile &file) {
-    file.print("Atoms # hybrid\n\n");
-    for (std::size_t i = 0; i < sim.spheres.size(); ++i) {
-      const dem::Sphere &s = sim.spheres[i];
-      file.print("%zu 1 %.17g %.17g %.17g %.17g %.17g 1\n", i + 1, s.x.x, s.x.y, s.x.z, 2 * s.radius, density);
-    }
-  };
-  const auto print_box = [&](cli::OutputFile &file) {
-    file.print("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", sim.low.x - pad, sim.high.x + pad,
-               sim.low.y - pad, sim.high.y + pad, sim.low.z - pad, sim.high.z + pad);
-  };
+  const auto print_atoms = [&](cli::OutputFile &file) { dem::print_lammps_atoms(file, sim, density); };
+  const auto print_box = [&](cli::OutputFile &file) { dem::print_lammps_box(file, sim); };
   cli::OutputFile data(o.out + "/sample.data");
   data.print("cemented sample by bondlaw make_sample: %ld spheres, %zu bonds, seed %u\n\n", o.spheres, bonds.size(),
              o.seed);
@@ -142,9 +123,7 @@ int run(const Options &o) {
   cli::OutputFile in(o.out + "/sample.in");
   in.print("# written by make_sample: include after read_data\n");
   in.print("variable dt equal %.17g\n", 0.2 * sim.critical_time_step());
-  in.print("variable kn equal %.17g\nvariable kt equal %.17g\n", kn, kt);
-  in.print("variable k_roll equal %.17g\nvariable mu_roll equal %.17g\n", k_roll, mu_roll);
-  in.print("variable k_twist equal %.17g\nvariable mu_twist equal %.17g\n", k_twist, mu_twist);
+  dem::print_pair_granular_variables(in, sim);
   in.print("variable bottom equal %.17g\nvariable top equal %.17g\n", sim.low.z + 2 * R, sim.high.z - 2 * R);
   in.print("variable area equal %.17g\nvariable height equal %.17g\n",
            (sim.high.x - sim.low.x) * (sim.high.y - sim.low.y), sim.high.z - sim.low.z);
