@@ -2,7 +2,8 @@
 """A picture of a LAMMPS bondlaw run: the intact bonds between sphere
 centres, coloured by their normalized normal force fn (0: the tension
 limit, where a pulled bond breaks; ~0.05 unloaded), and the distribution of
-fn and of fs2 + fr2 + ft2 (Eq. 13), from in.cemented_sample's dumps (-var dump_every N):
+fn and of fs2 + fr2 + ft2 (Eq. 13), from the dumps of in.cemented_sample or
+in.cemented_triaxial (-var dump_every N):
 OUT/spheres.STEP.txt (dump custom: id type radius x y z ...) and
 OUT/bond_states.STEP.txt (dump local of compute bondlaw/local: atom1 atom2
 kind fn fs2 fr2 ft2 sum energy).
@@ -48,8 +49,9 @@ ax = figure.add_subplot(1, 2, 1, projection="3d")
 draw_bonds(figure, ax, segments, fn, np.array(list(position.values())), (0, 0.1), "inferno", "fn (0: the tension limit)")
 ax.set_title(f"step {step}: {len(position)} spheres,\n{int(intact.sum())} intact bonds")
 hist = figure.add_subplot(1, 2, 2)
-hist.hist(fn, bins=40, range=(0, 0.2), alpha=0.7, label="fn")
-hist.hist(closeness, bins=40, range=(0, 0.2), alpha=0.7, label="fs2 + fr2 + ft2")
+upper = min(1.0, max(0.2, fn.max(initial=0), closeness.max(initial=0)))  # the values' range, within [0.2, 1]
+hist.hist(fn, bins=40, range=(0, upper), alpha=0.7, label="fn")
+hist.hist(closeness, bins=40, range=(0, upper), alpha=0.7, label="fs2 + fr2 + ft2 (1: breaks)")
 hist.set_yscale("log")
 hist.set_xlabel("value for each intact bond")
 hist.set_ylabel("bonds")

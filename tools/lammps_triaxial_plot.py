@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The triaxial test in LAMMPS (in.cemented_triaxial's OUT/triaxial.txt)
+against the reference integrator (cemented_triaxial's triaxial_<content>.csv)
+on the same packing: deviator stress, volumetric strain and broken bond
+fraction against axial strain, one colour per test, the reference dashed.
+
+    tools/lammps_triaxial_plot.py PICTURE.png REFERENCE_CSV LAMMPS_TXT LABEL [REFERENCE_CSV LAMMPS_TXT LABEL ...]
+"""
+
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def reference_curve(path):
+    """axial strain, q [kPa], volumetric strain, broken fraction from cemented_triaxial's CSV."""
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return data["axial_strain"], data["q_kPa"], data["volumetric_strain"], data["broken_bond_fraction"]
+
+
+def lammps_curve(path):
+    """The same from the deck's triaxial.txt (step axial_strain q_Pa p_Pa volumetric_strain broken_bond_fraction)."""
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    return data[:, 1], data[:, 2] / 1e3, data[:, 4], data[:, 5]
+
+
+def main(argv):
+    if len(argv) < 5 or (len(argv) - 2) % 3:
+        sys.exit(__doc__.strip())
+    picture, tests = argv[1], argv[2:]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for n in range(0, len(tests), 3):
+        reference, lammps, label = tests[n:n + 3]
+        colour = f"C{n // 3}"
+        for curve, style, source in ((reference_curve(reference), "--", "reference"),
+                                     (lammps_curve(lammps), "-", "LAMMPS")):
+            strain, q, volumetric, broken = curve
+            axes[0].plot(100 * strain, q, style, color=colour, label=f"{label}, {source}")
+            axes[1].plot(100 * strain, 100 * volumetric, style, color=colour)
+            axes[2].plot(100 * strain, broken, style, color=colour)
+    axes[0].set_ylabel("deviator stress q (kPa)")
+    axes[1].set_ylabel("volumetric strain (%, compression positive)")
+    axes[2].set_ylabel("broken bond fraction")
+    for ax in axes:
+        ax.set_xlabel("axial strain (%)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(picture, dpi=110)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
