@@ -7,7 +7,7 @@
 # (secant at 0.2 % axial strain) within 15 % of the reference's, on 1 and 2
 # ranks; the shear stage split in two runs continues as one, bit for bit
 # (pair granular without history, no atom sorting, neighbour lists rebuilt
-# every step: what LAMMPS itself continues exactly);
+# every step: what LAMMPS itself continues exactly), and so does a restart;
 # the pictures' dumps; bad input to the fixes stops with its message.
 #   triaxial.sh LMP_BONDLAW CEMENTED_TRIAXIAL DECK MPIEXEC WORKDIR
 set -uo pipefail
@@ -104,6 +104,25 @@ same_rows() {  # the rows of one step are the same (the second run's setup row a
 }
 check same_rows
 check cmp one_run/events.txt two_runs/events.txt
+
+# Restarts: restart files during the shear stage, the stage continued from the one at step 6000 (of 8000):
+# on 2 ranks within 1e-6 of one run over the first 600 steps (the sums over ranks round differently), on
+# 1 rank every row and event of one run bit for bit (the events file continued where the restart names it).
+check lmp restarted 1 "$deck" "${shear[@]}" "${exact[@]}" -var restart_every 3000
+check cmp restarted/triaxial.txt one_run/triaxial.txt
+# continued_rows NAME TOLERANCE LAST_STEP: NAME/triaxial.txt's rows after its setup row against one run's.
+continued_rows() {
+  grep -v '^#' "$1/triaxial.txt" | tail -n +2 | awk -v tol="$2" -v last="$3" -v name="$1" '
+    FNR == NR { if ($1 !~ /^#/) q[$1] = $3; next }
+    $1 <= last { n++; d = ($3 - q[$1]) / q[$1]; if (d < 0) d = -d; if (d > worst) worst = d }
+    END { printf "%s: %d rows up to step %d within %.2e of one run (allowed %s)\n", name, n, last, worst, tol
+          exit n < 3 || worst > tol }' one_run/triaxial.txt -
+}
+check lmp continued_2ranks 2 "$deck" "${shear[@]}" "${exact[@]}" -var restart_dir restarted -var continue_from 6000
+check continued_rows continued_2ranks 1e-6 6600
+check lmp continued 1 "$deck" "${shear[@]}" "${exact[@]}" -var restart_dir restarted -var continue_from 6000
+check continued_rows continued 0 8000
+check cmp restarted/events.txt one_run/events.txt
 
 # Bad input: DECK with SED applied stops with PATTERN.
 refused() {
