@@ -25,6 +25,15 @@
 #define BONDLAW_VECTORIZE
 #endif
 
+// Pass 1 for several instruction sets in one build: a host built for a
+// baseline target may define, before including bondlaw,
+//   #define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("avx2", "default")))
+// (GCC's function multiversioning; the loader picks the clone the machine
+// runs). Default: the build's own target only.
+#ifndef BONDLAW_KERNEL_TARGETS
+#define BONDLAW_KERNEL_TARGETS
+#endif
+
 // GCC's first scheduling pass, for the kernel only (docs/performance.md).
 #if defined(__GNUC__) && !defined(__clang__) && !defined(__CUDACC__)
 #define BONDLAW_KERNEL_SCHEDULING __attribute__((optimize("schedule-insns", "sched-pressure")))
@@ -67,7 +76,7 @@ struct LaneBin {
 // own, its arguments by value, so that its vectorization does not depend on
 // where step_batch is called from. Returns how many contacts it flagged.
 template <StepMode Mode, class T, Features F, class Shrink>
-BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING std::size_t step_batch_pass1(const StepParameters<T, Shrink> law,
+BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING BONDLAW_KERNEL_TARGETS std::size_t step_batch_pass1(const StepParameters<T, Shrink> law,
                                                                         const ContactView<T, F> c,
                                                                         const KinematicsView<T> kinematics,
                                                                         const LoadsView<T> out,

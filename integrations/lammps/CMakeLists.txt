@@ -25,8 +25,16 @@ target_compile_options(lmp_bondlaw PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-sl
 # As for the library's own targets: sqrt without errno (a branch per call), so
 # that the batch's kinematics loop vectorizes.
 target_compile_options(lmp_bondlaw PRIVATE -fno-math-errno)
+# GCC if-converts the batch's floating-point selects only where they cannot
+# trap: without AVX-512's masked operations (an AVX2 or baseline target) the
+# batched bond step stays scalar unless it may assume no traps. Changes no
+# rounding (docs/performance.md).
+target_compile_options(lmp_bondlaw PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-trapping-math>)
 if(BONDLAW_LAMMPS_ARCH)
   target_compile_options(lmp_bondlaw PRIVATE -march=${BONDLAW_LAMMPS_ARCH})
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # The default target: the batch loop cloned for AVX2 as well, picked at load time (bond_bondlaw.cpp).
+  target_compile_definitions(lmp_bondlaw PRIVATE BONDLAW_LAMMPS_TARGET_CLONES)
 endif()
 # bondlaw/cement computes gaps and bond contents as the reference integrator
 # does, to the last bit (the same bonds and Db as make_sample): no FMA contraction.

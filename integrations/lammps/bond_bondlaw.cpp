@@ -3,6 +3,11 @@
 // plain-string error and log helpers, no formatted logging.
 #include "lammps_fmt_compat.h"  // first: before any LAMMPS header
 
+// Built for the default target: the library's batch kernel cloned for AVX2 too (step_block below).
+#if defined(BONDLAW_LAMMPS_TARGET_CLONES)
+#define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("avx2", "default")))
+#endif
+
 #include "bond_bondlaw.h"
 #include "lammps_input.h"
 
@@ -770,6 +775,13 @@ void BondBondlaw::check_time_step() {
     utils::logmesg(lmp, text + "\n");
 }
 
+// Built for the compiler's default target (-DBONDLAW_LAMMPS_ARCH=, what a
+// user's LAMMPS build gives), the batch loop is also compiled for AVX2
+// (x86-64-v3) with everything it calls inlined, and the loader picks that
+// clone on machines that have it: the vectorized batch without -march.
+#if defined(BONDLAW_LAMMPS_TARGET_CLONES)
+__attribute__((target_clones("avx2", "default"), flatten))
+#endif
 void BondBondlaw::step_block(int start, int count, double dt) {
   int **bondlist = neighbor->bondlist;
   // LAMMPS's per-atom arrays are contiguous rows: index them from their first element.
