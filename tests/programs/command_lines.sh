@@ -88,6 +88,9 @@ done
 expect 1 "/dev/full: write failed: No space left on device" -- "$bonded_pair" --csv /dev/full
 expect 1 "standard output: write failed" -- bash -c "'$bonded_pair' > /dev/full"
 mkdir -p full_disk && ln -sf /dev/full full_disk/triaxial_0.csv
+mkdir -p full_packing && ln -sf /dev/full full_packing/packing.data
+expect 1 "full_packing/packing.data: write failed: No space left on device" -- \
+  "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --lammps-packing full_packing --out packing_out
 expect 1 "full_disk/triaxial_0.csv: write failed: No space left on device" -- \
   "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --out full_disk
 expect 1 "standard output: write failed" -- bash -c "'$properties' > /dev/full"
@@ -96,6 +99,8 @@ expect 1 "standard output: write failed" -- bash -c "'$properties' > /dev/full"
 touch not_a_directory
 start=$(date +%s)
 expect 1 "output directory not_a_directory/out cannot be created" -- "$triaxial" --out not_a_directory/out
+expect 1 "output directory not_a_directory/packing cannot be created" -- \
+  "$triaxial" --lammps-packing not_a_directory/packing
 if [ -n "$make_sample" ]; then
   expect 1 "output directory not_a_directory/out cannot be created" -- "$make_sample" --out not_a_directory/out
   expect 2 "--spheres = 1 is out of range" -- "$make_sample" --spheres 1
