@@ -5,6 +5,8 @@ on the same packing: deviator stress, volumetric strain and broken bond
 fraction against axial strain, one colour per test, the reference dashed.
 
     tools/lammps_triaxial_plot.py PICTURE.png REFERENCE_CSV LAMMPS_TXT LABEL [REFERENCE_CSV LAMMPS_TXT LABEL ...]
+
+REFERENCE_CSV "-": the LAMMPS curve alone.
 """
 
 import sys
@@ -36,8 +38,10 @@ def main(argv):
     for n in range(0, len(tests), 3):
         reference, lammps, label = tests[n:n + 3]
         colour = f"C{n // 3}"
-        for curve, style, source in ((reference_curve(reference), "--", "reference"),
-                                     (lammps_curve(lammps), "-", "LAMMPS")):
+        curves = [(lammps_curve(lammps), "-", "LAMMPS")]
+        if reference != "-":
+            curves.insert(0, (reference_curve(reference), "--", "reference"))
+        for curve, style, source in curves:
             strain, q, volumetric, broken = curve
             axes[0].plot(100 * strain, q, style, color=colour, label=f"{label}, {source}")
             axes[1].plot(100 * strain, 100 * volumetric, style, color=colour)
