@@ -76,11 +76,9 @@ struct LaneBin {
 // own, its arguments by value, so that its vectorization does not depend on
 // where step_batch is called from. Returns how many contacts it flagged.
 template <StepMode Mode, class T, Features F, class Shrink>
-BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING BONDLAW_KERNEL_TARGETS std::size_t step_batch_pass1(const StepParameters<T, Shrink> law,
-                                                                        const ContactView<T, F> c,
-                                                                        const KinematicsView<T> kinematics,
-                                                                        const LoadsView<T> out,
-                                                                        std::uint8_t* const flags) noexcept {
+BONDLAW_NOINLINE BONDLAW_KERNEL_SCHEDULING BONDLAW_KERNEL_TARGETS std::size_t step_batch_pass1(
+    const StepParameters<T, Shrink> law, const ContactView<T, F> c, const KinematicsView<T> kinematics,
+    const LoadsView<T> out, std::uint8_t* const flags) noexcept {
   using Lane = typename LaneBin<T>::Lane;
   constexpr std::size_t block = 512;
   alignas(64) Lane lane_bond[block], lane_breakable[block], lane_check[block];

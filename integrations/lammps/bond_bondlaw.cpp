@@ -777,8 +777,10 @@ void BondBondlaw::check_time_step() {
 
 // Built for the compiler's default target (-DBONDLAW_LAMMPS_ARCH=, what a
 // user's LAMMPS build gives), the batch loop is also compiled for AVX2
-// (x86-64-v3) with everything it calls inlined, and the loader picks that
-// clone on machines that have it: the vectorized batch without -march.
+// with everything it calls inlined, and the loader picks that clone on
+// machines that have it: the vectorized batch without -march. ("avx2", not
+// "arch=x86-64-v3": virtual machines often hide a v3 feature such as LZCNT,
+// and the v3 clone would never be picked.)
 #if defined(BONDLAW_LAMMPS_TARGET_CLONES)
 __attribute__((target_clones("avx2", "default"), flatten))
 #endif
