@@ -32,6 +32,7 @@ mkdir -p "$out"
 # options (besides --spheres, --seed, --packing-friction, --shear-steps)
 tests=$(cat <<'EOF'
 fig10|10: bond content at 100 kPa to 32 %|dense|4|--contents 0,0.5,1,2,3 --axial-strain 32 --snapshots 1,5,15
+basic|12-15 and 22: the basic set (1 %) the variants change|dense|1|--contents 1
 fig12_eb_low|12: Eb/Ep 0.02|dense|1|--contents 1 --eb-over-ep 0.02
 fig12_eb_high|12: Eb/Ep 0.2|dense|1|--contents 1 --eb-over-ep 0.2
 fig13_sigma_c|13: sigma_c 40 MPa|dense|1|--contents 1 --sigma-c 40e6
