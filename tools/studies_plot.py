@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""The studies' curves (scripts/studies.sh OUT): for each named test, the
+mean over its seeds of the deviator stress, the volumetric strain and the
+broken bond fraction against axial strain (the seeds' rows are at the same
+steps), one colour per test, and the spread of q (min to max over the seeds)
+shaded.
+
+    tools/studies_plot.py OUT PICTURE.png TEST[=LABEL] [TEST[=LABEL] ...]
+
+Each TEST is a directory OUT/TEST/seed<N>/ holding triaxial_10.csv (the 1 % test).
+"""
+
+import glob
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def seed_curves(out, test):
+    """The 1 % curves of every finished seed of OUT/TEST, cut to the shortest."""
+    runs = []
+    for path in sorted(glob.glob(os.path.join(out, test, "seed*", "triaxial_10.csv"))):
+        if os.path.exists(os.path.join(os.path.dirname(path), "done")):
+            runs.append(np.genfromtxt(path, delimiter=",", names=True))
+    if not runs:
+        sys.exit(f"studies_plot: no finished seed of {test} under {out}")
+    rows = min(len(r) for r in runs)
+    return [r[:rows] for r in runs]
+
+
+def main(argv):
+    if len(argv) < 4:
+        sys.exit(__doc__.strip())
+    out, picture = argv[1], argv[2]
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    for n, spec in enumerate(argv[3:]):
+        test, _, label = spec.partition("=")
+        runs = seed_curves(out, test)
+        strain = 100 * runs[0]["axial_strain"]
+        q = np.array([r["q_kPa"] for r in runs])
+        colour = f"C{n}"
+        name = f"{label or test} ({len(runs)} seeds)"
+        axes[0].plot(strain, q.mean(axis=0), color=colour, label=name)
+        axes[0].fill_between(strain, q.min(axis=0), q.max(axis=0), color=colour, alpha=0.15, lw=0)
+        axes[1].plot(strain, 100 * np.mean([r["volumetric_strain"] for r in runs], axis=0), color=colour)
+        axes[2].plot(strain, np.mean([r["broken_bond_fraction"] for r in runs], axis=0), color=colour)
+    axes[0].set_ylabel("deviator stress q (kPa)")
+    axes[1].set_ylabel("volumetric strain (%, compression positive)")
+    axes[2].set_ylabel("broken bond fraction")
+    for ax in axes:
+        ax.set_xlabel("axial strain (%)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(picture, dpi=110)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
