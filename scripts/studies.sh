@@ -36,10 +36,10 @@ basic|12-15 and 22: the basic set (1 %) the variants change|dense|1|--contents 1
 fig12_eb_low|12: Eb/Ep 0.02|dense|1|--contents 1 --eb-over-ep 0.02
 fig12_eb_high|12: Eb/Ep 0.2|dense|1|--contents 1 --eb-over-ep 0.2
 fig13_sigma_c|13: sigma_c 40 MPa|dense|1|--contents 1 --sigma-c 40e6
-fig14_sigma_t|14: sigma_t 3.5 MPa|dense|1|--contents 1 --sigma-t 3.5e6
-fig15_m0_005|15: m0 0.05|dense|1|--contents 1 --m0 0.05 --snapshots 1,5
-fig15_m0_0|15: m0 0|dense|1|--contents 1 --m0 0 --snapshots 1,5
-fig15_w|15: w 0.1|dense|1|--contents 1 --w 0.1
+fig14_sigma_t|13: sigma_t 3.5 MPa|dense|1|--contents 1 --sigma-t 3.5e6
+fig15_m0_005|14: m0 0.05|dense|1|--contents 1 --m0 0.05 --snapshots 1,5
+fig15_m0_0|14: m0 0|dense|1|--contents 1 --m0 0 --snapshots 1,5
+fig15_w|15a-b: w 0.1|dense|1|--contents 1 --w 0.1
 fig16_dense|16a and 18: dense at four confining stresses|dense|1|--contents 0,1,3 --confining 50e3,100e3,200e3,400e3
 fig16_loose|16b: loose at four confining stresses|loose|1|--contents 0,1,3 --confining 50e3,100e3,200e3,400e3
 fig17|17: unconfined compression|dense|1|--contents 0,1,3 --test unconfined
