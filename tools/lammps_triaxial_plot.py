@@ -11,11 +11,8 @@ REFERENCE_CSV "-": the LAMMPS curve alone.
 
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from triaxial_axes import finish, triaxial_axes  # tools/triaxial_axes.py
 
 
 def reference_curve(path):
@@ -34,7 +31,7 @@ def main(argv):
     if len(argv) < 5 or (len(argv) - 2) % 3:
         sys.exit(__doc__.strip())
     picture, tests = argv[1], argv[2:]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axes = triaxial_axes(figsize=(13, 4))
     for n in range(0, len(tests), 3):
         reference, lammps, label = tests[n:n + 3]
         colour = f"C{n // 3}"
@@ -46,15 +43,7 @@ def main(argv):
             axes[0].plot(100 * strain, q, style, color=colour, label=f"{label}, {source}")
             axes[1].plot(100 * strain, 100 * volumetric, style, color=colour)
             axes[2].plot(100 * strain, broken, style, color=colour)
-    axes[0].set_ylabel("deviator stress q (kPa)")
-    axes[1].set_ylabel("volumetric strain (%, compression positive)")
-    axes[2].set_ylabel("broken bond fraction")
-    for ax in axes:
-        ax.set_xlabel("axial strain (%)")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(picture, dpi=110)
+    finish(fig, axes, picture, legend_size=8)
 
 
 if __name__ == "__main__":

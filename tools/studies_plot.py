@@ -14,11 +14,8 @@ import glob
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from triaxial_axes import finish, triaxial_axes  # tools/triaxial_axes.py
 
 
 def seed_curves(out, test):
@@ -37,7 +34,7 @@ def main(argv):
     if len(argv) < 4:
         sys.exit(__doc__.strip())
     out, picture = argv[1], argv[2]
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    fig, axes = triaxial_axes(figsize=(14, 4.2))
     for n, spec in enumerate(argv[3:]):
         test, _, label = spec.partition("=")
         runs = seed_curves(out, test)
@@ -49,15 +46,7 @@ def main(argv):
         axes[0].fill_between(strain, q.min(axis=0), q.max(axis=0), color=colour, alpha=0.15, lw=0)
         axes[1].plot(strain, 100 * np.mean([r["volumetric_strain"] for r in runs], axis=0), color=colour)
         axes[2].plot(strain, np.mean([r["broken_bond_fraction"] for r in runs], axis=0), color=colour)
-    axes[0].set_ylabel("deviator stress q (kPa)")
-    axes[1].set_ylabel("volumetric strain (%, compression positive)")
-    axes[2].set_ylabel("broken bond fraction")
-    for ax in axes:
-        ax.set_xlabel("axial strain (%)")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(picture, dpi=110)
+    finish(fig, axes, picture, legend_size=7)
 
 
 if __name__ == "__main__":
