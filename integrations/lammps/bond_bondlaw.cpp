@@ -594,6 +594,8 @@ void BondBondlaw::load_bonds() {
     view.set_bond(e, r.bond);
     gap_[e] = r.gap;
   }
+  highest_atom_ = 0;
+  for (std::size_t e = 0; e < bond_count_; ++e) highest_atom_ = std::max({highest_atom_, sphere1_[e], sphere2_[e]});
   loaded_build_ = {builds_seen_, neighbor->ncalls, neighbor->lastcall};
   records_behind_ = false;
 }
@@ -775,6 +777,113 @@ void BondBondlaw::check_time_step() {
     utils::logmesg(lmp, text + "\n");
 }
 
+// Built for the baseline target, GCC notes that 32-byte vectors passed by
+// value have another ABI without AVX: these helpers have internal linkage
+// and are inlined, no ABI is involved.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+namespace {
+// An atom's 3-vector (x, v, omega, f, torque are rows of three doubles) in a
+// 4-wide register: the bonds' gather and scatter move rows, four bonds at a
+// time, and turn four rows into three columns (and back) by shuffles.
+using Row4 = double __attribute__((vector_size(32)));
+
+inline Row4 load4(const double *p) {
+  Row4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+
+// Four rows as three columns of four: column c gets element c of each row.
+inline void rows_to_columns(const Row4 (&rows)[4], double *c0, double *c1, double *c2) {
+  const Row4 t0 = __builtin_shufflevector(rows[0], rows[1], 0, 4, 2, 6);
+  const Row4 t1 = __builtin_shufflevector(rows[0], rows[1], 1, 5, 3, 7);
+  const Row4 t2 = __builtin_shufflevector(rows[2], rows[3], 0, 4, 2, 6);
+  const Row4 t3 = __builtin_shufflevector(rows[2], rows[3], 1, 5, 3, 7);
+  const Row4 x = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), y = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  const Row4 z = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  std::memcpy(c0, &x, sizeof x);
+  std::memcpy(c1, &y, sizeof y);
+  std::memcpy(c2, &z, sizeof z);
+}
+
+// Elements j..j+3 of three columns as four rows {c0, c1, c2, 0}.
+inline void columns_to_rows(const double *c0, const double *c1, const double *c2, Row4 (&rows)[4]) {
+  const Row4 x = load4(c0), y = load4(c1), z = load4(c2), zero{};
+  const Row4 t0 = __builtin_shufflevector(x, y, 0, 4, 2, 6), t1 = __builtin_shufflevector(x, y, 1, 5, 3, 7);
+  const Row4 t2 = __builtin_shufflevector(z, zero, 0, 4, 2, 6), t3 = __builtin_shufflevector(z, zero, 1, 5, 3, 7);
+  rows[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  rows[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  rows[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  rows[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+}
+
+// p[0..2] += r[0..2]: two elements and one, so that a later read of this
+// row (or of the next atom's) is served from the stores in flight; a 4-wide
+// write across into the next row would stall that read.
+inline void add_row(double *p, Row4 r) {
+  using Row2 = double __attribute__((vector_size(16)));
+  Row2 xy;
+  std::memcpy(&xy, p, sizeof xy);
+  xy += Row2{r[0], r[1]};
+  std::memcpy(p, &xy, sizeof xy);
+  p[2] += r[2];
+}
+}  // namespace
+
+// The loads of one batch added to the atoms a row at a time: sphere 2 gets
+// +F and its torque, sphere 1 -F and its torque (sphere_loads), each load on
+// a ghost atom only with newton_bond (the bond is on both ranks otherwise).
+#if defined(BONDLAW_LAMMPS_TARGET_CLONES)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void BondBondlaw::add_loads(int count, const int *types, const int *sphere1, const int *sphere2,
+                            const double *const (&force2)[3], const double *const (&torque1)[3],
+                            const double *const (&torque2)[3]) {
+  double *f = atom->f[0], *torque = atom->torque[0];
+  const int nlocal = atom->nlocal;
+  const bool newton_bond = force->newton_bond;
+  // Consecutive bonds of one sphere 1 (the bond list groups an atom's bonds)
+  // add up in registers first: one store per run, not a chain of
+  // store-to-load forwarding through f and torque.
+  int run_atom = -1;
+  Row4 run_force{}, run_torque{};
+  const auto flush = [&] {
+    if (run_atom < 0 || !(newton_bond || run_atom < nlocal)) return;
+    add_row(f + 3 * run_atom, run_force);
+    add_row(torque + 3 * run_atom, run_torque);
+  };
+  const auto add_bond = [&](int j, Row4 force_2, Row4 torque_1, Row4 torque_2) {
+    if (types[j] <= 0) return;
+    const int a = sphere1[j], b = sphere2[j];
+    if (a != run_atom) {
+      flush();
+      run_atom = a;
+      run_force = run_torque = Row4{};
+    }
+    run_force -= force_2;
+    run_torque += torque_1;
+    if (newton_bond || b < nlocal) {
+      add_row(f + 3 * b, force_2);
+      add_row(torque + 3 * b, torque_2);
+    }
+  };
+  int j = 0;
+  for (; j + 4 <= count; j += 4) {
+    Row4 force_2[4], torque_1[4], torque_2[4];
+    columns_to_rows(force2[0] + j, force2[1] + j, force2[2] + j, force_2);
+    columns_to_rows(torque1[0] + j, torque1[1] + j, torque1[2] + j, torque_1);
+    columns_to_rows(torque2[0] + j, torque2[1] + j, torque2[2] + j, torque_2);
+    for (int m = 0; m < 4; ++m) add_bond(j + m, force_2[m], torque_1[m], torque_2[m]);
+  }
+  for (; j < count; ++j)
+    add_bond(j, Row4{force2[0][j], force2[1][j], force2[2][j], 0.0},
+             Row4{torque1[0][j], torque1[1][j], torque1[2][j], 0.0},
+             Row4{torque2[0][j], torque2[1][j], torque2[2][j], 0.0});
+  flush();
+}
+
 // Built for the compiler's default target (-DBONDLAW_LAMMPS_ARCH=, what a
 // user's LAMMPS build gives), the batch loop is also compiled for AVX2
 // with everything it calls inlined, and the loader picks that clone on
@@ -805,15 +914,55 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   bondlaw::assign_columns(kinematics, next_row);
   kinematics.size = std::size_t(count);
   kinematics.dt = dt;
-  // Gathers and kinematics in one vectorized loop (AVX-512 and AVX2 gather the atoms' rows).
+  // The two atoms' rows gathered into columns, four bonds at a time (one
+  // 4-wide read per row, its fourth element the next atom's: cheaper than
+  // gathering element by element), then the kinematics vectorized over the
+  // contiguous columns. By elements where a bond reaches the arrays' last
+  // row (atom->nmax never shrinks; the bond list is rebuilt where it grows).
+  double(*g)[column_stride] = gather_;
+  const int in_fours = highest_atom_ < atom->nmax - 1 ? count & ~3 : 0;
+  for (int j = 0; j < in_fours; j += 4) {
+    const int *a = sphere1 + j, *b = sphere2 + j;
+    Row4 row1[4], row2[4];
+    const auto gather = [&](const double *rows, const int *atoms, Row4(&out)[4]) {
+      for (int m = 0; m < 4; ++m) out[m] = load4(rows + 3 * atoms[m]);
+    };
+    gather(x, a, row1);
+    gather(x, b, row2);
+    for (int m = 0; m < 4; ++m) row2[m] -= row1[m];  // the branch vector x_b - x_a
+    rows_to_columns(row2, &g[0][j], &g[1][j], &g[2][j]);
+    gather(v, a, row1);
+    rows_to_columns(row1, &g[3][j], &g[4][j], &g[5][j]);
+    gather(omega, a, row1);
+    rows_to_columns(row1, &g[6][j], &g[7][j], &g[8][j]);
+    gather(v, b, row2);
+    rows_to_columns(row2, &g[9][j], &g[10][j], &g[11][j]);
+    gather(omega, b, row2);
+    rows_to_columns(row2, &g[12][j], &g[13][j], &g[14][j]);
+    for (int m = 0; m < 4; ++m) {
+      g[15][j + m] = radius[a[m]];
+      g[16][j + m] = radius[b[m]];
+    }
+  }
+  for (int j = in_fours; j < count; ++j) {
+    const int a = sphere1[j], b = sphere2[j];
+    for (int c = 0; c < 3; ++c) {
+      g[c][j] = x[3 * b + c] - x[3 * a + c];
+      g[3 + c][j] = v[3 * a + c];
+      g[6 + c][j] = omega[3 * a + c];
+      g[9 + c][j] = v[3 * b + c];
+      g[12 + c][j] = omega[3 * b + c];
+    }
+    g[15][j] = radius[a];
+    g[16][j] = radius[b];
+  }
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
-    const int a = sphere1[j], b = sphere2[j];
     // contact_kinematics with sphere 1 at the origin: the same branch vector, the same numbers.
-    const Kinematics k = bondlaw::contact_kinematics(
-        V{}, V{v[3 * a], v[3 * a + 1], v[3 * a + 2]}, V{omega[3 * a], omega[3 * a + 1], omega[3 * a + 2]}, radius[a],
-        V{x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]},
-        V{v[3 * b], v[3 * b + 1], v[3 * b + 2]}, V{omega[3 * b], omega[3 * b + 1], omega[3 * b + 2]}, radius[b], dt);
+    const Kinematics k = bondlaw::contact_kinematics(V{}, V{g[3][j], g[4][j], g[5][j]}, V{g[6][j], g[7][j], g[8][j]},
+                                                     g[15][j], V{g[0][j], g[1][j], g[2][j]},
+                                                     V{g[9][j], g[10][j], g[11][j]},
+                                                     V{g[12][j], g[13][j], g[14][j]}, g[16][j], dt);
     kinematics_out.set(std::size_t(j), k);
   }
   const bondlaw::ContactView<double, features> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
@@ -848,40 +997,9 @@ void BondBondlaw::step_block(int start, int count, double dt) {
       torque2[c][j] = c == 0 ? sphere.torque2.x : c == 1 ? sphere.torque2.y : sphere.torque2.z;
     }
   }
-  double *f = atom->f[0], *torque = atom->torque[0];
-  const int nlocal = atom->nlocal;
-  const bool newton_bond = force->newton_bond;
-  // Consecutive bonds of one sphere 1 (the bond list groups an atom's bonds)
-  // add up in registers first: one store per run, not a chain of
-  // store-to-load forwarding through f and torque.
-  int run_atom = -1;
-  double run_force[3] = {}, run_torque[3] = {};
-  const auto flush = [&] {
-    if (run_atom >= 0 && (newton_bond || run_atom < nlocal))
-      for (int c = 0; c < 3; ++c) {
-        f[3 * run_atom + c] += run_force[c];
-        torque[3 * run_atom + c] += run_torque[c];
-      }
-  };
-  for (int j = 0; j < count; ++j) {
-    if (types[j] <= 0) continue;
-    const int a = sphere1[j], b = sphere2[j];
-    if (a != run_atom) {
-      flush();
-      run_atom = a;
-      for (int c = 0; c < 3; ++c) run_force[c] = run_torque[c] = 0.0;
-    }
-    for (int c = 0; c < 3; ++c) {
-      run_force[c] -= loads.force[std::size_t(c)][j];
-      run_torque[c] += torque1[c][j];
-    }
-    if (newton_bond || b < nlocal)
-      for (int c = 0; c < 3; ++c) {
-        f[3 * b + c] += loads.force[std::size_t(c)][j];
-        torque[3 * b + c] += torque2[c][j];
-      }
-  }
-  flush();
+  const double *force2[3] = {loads.force[0], loads.force[1], loads.force[2]};
+  const double *rows1[3] = {torque1[0], torque1[1], torque1[2]}, *rows2[3] = {torque2[0], torque2[1], torque2[2]};
+  add_loads(count, types, sphere1, sphere2, force2, rows1, rows2);
   if (evflag)
     for (int j = 0; j < count; ++j) {
       if (types[j] <= 0) continue;

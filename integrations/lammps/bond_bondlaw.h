@@ -148,6 +148,8 @@ class BondBondlaw : public Bond {
   void compute_setup();
   void check_time_step();
   void step_block(int start, int count, double dt);
+  void add_loads(int count, const int *types, const int *sphere1, const int *sphere2, const double *const (&force2)[3],
+                 const double *const (&torque1)[3], const double *const (&torque2)[3]);
   // The loads of a bond (or post-failure contact) of this type and state at k, the state unchanged.
   Loads loads_now(int type, const Law::State &state, const Law::Bond &bond, const Kinematics &k) const;
   // The elastic energy the style accounts for: the bond springs of a
@@ -193,6 +195,7 @@ class BondBondlaw : public Bond {
   std::vector<int> sphere1_, sphere2_;  // spheres_of(n), read by every use after the load
   std::vector<double> gap_;         // Hb
   bool records_behind_ = false;     // steps taken since the records were last written
+  int highest_atom_ = 0;            // the highest atom index in the bond list
   Law step_law_;                    // steps every intact bond (the materials enter make_bond only)
   // One batch: the torques on spheres 1 and 2, the kinematics and the loads
   // (the library's column tables, bondlaw::assign_columns). Fixed columns: one
@@ -203,6 +206,7 @@ class BondBondlaw : public Bond {
   static constexpr int load_columns = bondlaw::column_count<bondlaw::LoadsView<double>>();
   static constexpr int column_stride = block + 8;
   alignas(64) double batch_[torque_columns + kinematics_columns + load_columns][column_stride] = {};
+  alignas(64) double gather_[17][column_stride] = {};  // the atoms' rows of one batch
   std::uint8_t batch_flags_[block] = {};
 };
 
