@@ -209,6 +209,8 @@ def breakage(out, study, picture):
         events = []
         for d, r in tests[key]:
             path = os.path.join(d, f"breakage_{r['file_tag']}.csv")
+            if not os.path.exists(path):
+                path += ".gz"  # as committed in docs/studies
             data = np.genfromtxt(path, delimiter=",", names=True)
             events.append(np.atleast_1d(data))
         e = np.concatenate(events)
