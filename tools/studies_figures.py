@@ -17,7 +17,7 @@ the mean over the seeds:
     tools/studies_figures.py breakage OUT STUDY PICTURE
         per content, the fn of the bonds that broke by strain window
         (Fig. 23) and the mean shares fs2, fr2, ft2 of the failure
-        criterion at breakage (Fig. 25)
+        criterion at breakage (Fig. 25), from breakage_<tag>.csv or .csv.gz
 
 Labels come from the files (summary.csv: test, content, pressure, e0).
 """
