@@ -917,8 +917,9 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   // The two atoms' rows gathered into columns, four bonds at a time (one
   // 4-wide read per row, its fourth element the next atom's: cheaper than
   // gathering element by element), then the kinematics vectorized over the
-  // contiguous columns. By elements where a bond reaches the arrays' last
-  // row (atom->nmax never shrinks; the bond list is rebuilt where it grows).
+  // contiguous columns. By elements, every batch, while some bond of the
+  // list reaches the arrays' last row (only where the arrays are full up to
+  // it; atom->nmax never shrinks, and the bond list is rebuilt where it grows).
   double(*g)[column_stride] = gather_;
   const int in_fours = highest_atom_ < atom->nmax - 1 ? count & ~3 : 0;
   for (int j = 0; j < in_fours; j += 4) {
