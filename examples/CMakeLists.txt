@@ -24,5 +24,7 @@ if(OpenMP_CXX_FOUND)
 endif()
 bondlaw_program_test(triaxial_reduced test_triaxial.cpp cemented_triaxial CEMENTED_TRIAXIAL_EXE)
 if(BONDLAW_BUILD_TESTS)
-  set_tests_properties(triaxial_reduced PROPERTIES LABELS slow TIMEOUT 600)
+  # One OpenMP thread unless a case asks for two: beside another test (ctest
+  # -j2 on two cores) two spinning threads took 244 s instead of 14 once.
+  set_tests_properties(triaxial_reduced PROPERTIES LABELS slow TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()

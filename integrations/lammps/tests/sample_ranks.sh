@@ -19,8 +19,10 @@
 set -euo pipefail
 lmp=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
 mkdir -p "$work" && cd "$work"
-"$make_sample" --spheres 300 --seed 3 --out .
+# One OpenMP thread for make_sample too: beside another test (ctest -j), its
+# two spinning threads took 200 s instead of 2 once.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+"$make_sample" --spheres 300 --seed 3 --out .
 run() {  # name ranks newton_bond [more -var pairs]
   mkdir -p "$1"
   "$mpiexec" --oversubscribe -np "$2" "$lmp" -in "$deck" -var dir . -var out "$1" -var steps 6000 \
