@@ -29,7 +29,7 @@ import os
 import sys
 
 import numpy as np
-from triaxial_axes import finish  # tools/triaxial_axes.py
+from triaxial_axes import finish, mean_and_spread  # tools/triaxial_axes.py
 
 import matplotlib
 
@@ -133,8 +133,7 @@ def curves(out, study, picture, confining=None):
         q = np.array([r["q_kPa"] for r in c])
         colour = f"C{n}"
         label = label_of(content, confining, runs[0][1]["test"])
-        axes[0].plot(strain, q.mean(axis=0), color=colour, label=label)
-        axes[0].fill_between(strain, q.min(axis=0), q.max(axis=0), color=colour, alpha=0.15, lw=0)
+        mean_and_spread(axes[0], strain, q, colour, label)
         axes[1].plot(strain, 100 * np.mean([r["volumetric_strain"] for r in c], axis=0), color=colour)
         axes[2].plot(strain, np.mean([r["broken_bond_fraction"] for r in c], axis=0), color=colour)
         if content > 0:
@@ -168,8 +167,7 @@ def pressures(out, study, picture, content):
         c = curves_of(tests[(content, p)])
         strain = 100 * c[0]["axial_strain"]
         q = np.array([r["q_kPa"] for r in c])
-        axes[0].plot(strain, q.mean(axis=0), color=f"C{n}", label=f"{p:g} kPa")
-        axes[0].fill_between(strain, q.min(axis=0), q.max(axis=0), color=f"C{n}", alpha=0.15, lw=0)
+        mean_and_spread(axes[0], strain, q, f"C{n}", f"{p:g} kPa")
         axes[1].plot(strain, 100 * np.mean([r["volumetric_strain"] for r in c], axis=0), color=f"C{n}")
     axes[0].set_title(f"{content:g} % at each confining stress (Fig. 16)")
     axes[0].set_ylabel("deviator stress q (kPa)")

@@ -15,7 +15,7 @@ import os
 import sys
 
 import numpy as np
-from triaxial_axes import finish, triaxial_axes  # tools/triaxial_axes.py
+from triaxial_axes import finish, mean_and_spread, triaxial_axes  # tools/triaxial_axes.py
 
 
 def seed_curves(out, test):
@@ -42,8 +42,7 @@ def main(argv):
         q = np.array([r["q_kPa"] for r in runs])
         colour = f"C{n}"
         name = f"{label or test} ({len(runs)} seeds)"
-        axes[0].plot(strain, q.mean(axis=0), color=colour, label=name)
-        axes[0].fill_between(strain, q.min(axis=0), q.max(axis=0), color=colour, alpha=0.15, lw=0)
+        mean_and_spread(axes[0], strain, q, colour, name)
         axes[1].plot(strain, 100 * np.mean([r["volumetric_strain"] for r in runs], axis=0), color=colour)
         axes[2].plot(strain, np.mean([r["broken_bond_fraction"] for r in runs], axis=0), color=colour)
     finish(fig, axes, picture, legend_size=7)

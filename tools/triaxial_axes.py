@@ -13,6 +13,12 @@ def triaxial_axes(figsize):
     return plt.subplots(1, 3, figsize=figsize)
 
 
+def mean_and_spread(ax, strain, values, colour, label):
+    """The mean over the seeds of `values` (one row per seed) and, shaded, their min-max."""
+    ax.plot(strain, values.mean(axis=0), color=colour, label=label)
+    ax.fill_between(strain, values.min(axis=0), values.max(axis=0), color=colour, alpha=0.15, lw=0)
+
+
 def finish(fig, axes, picture, legend_size):
     """Labels, grid and the legend of the first panel; writes PICTURE."""
     axes[0].set_ylabel("deviator stress q (kPa)")
