@@ -27,9 +27,9 @@
 
 // Pass 1 for several instruction sets in one build: a host built for a
 // baseline target may define, before including bondlaw,
-//   #define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("avx2", "default")))
-// (GCC's function multiversioning; the loader picks the clone the machine
-// runs). Default: the build's own target only.
+// #define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "avx2", "default")))
+// (GCC's function multiversioning; the loader picks the first clone the
+// machine runs). Default: the build's own target only.
 #ifndef BONDLAW_KERNEL_TARGETS
 #define BONDLAW_KERNEL_TARGETS
 #endif

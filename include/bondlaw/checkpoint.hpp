@@ -79,7 +79,9 @@ inline void check_written(std::ostream& out, const char* what) {
 inline std::string feature_names(Features f) {
   std::string s;
   const auto add = [&](bool on, const char* name) {
-    if (on) s += (s.empty() ? "" : " ") + std::string(name);
+    if (!on) return;
+    if (!s.empty()) s += ' ';
+    s += name;  // appended, not "x" + std::string: GCC 12's false -Wrestrict (PR 105329) under target_clones
   };
   add(f.rolling, "rolling");
   add(f.twisting, "twisting");

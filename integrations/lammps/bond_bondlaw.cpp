@@ -3,9 +3,11 @@
 // plain-string error and log helpers, no formatted logging.
 #include "lammps_fmt_compat.h"  // first: before any LAMMPS header
 
-// Built for the default target: the library's batch kernel cloned for AVX2 too (step_block below).
+// Built for the default target: the library's batch kernel and the bond
+// loop cloned for wider vector units too (why these four: step_block below).
 #if defined(BONDLAW_LAMMPS_TARGET_CLONES)
-#define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("avx2", "default")))
+#define BONDLAW_LAMMPS_CLONES "arch=x86-64-v4", "arch=x86-64-v3", "avx2", "default"
+#define BONDLAW_KERNEL_TARGETS __attribute__((target_clones(BONDLAW_LAMMPS_CLONES)))
 #endif
 
 #include "bond_bondlaw.h"
@@ -836,7 +838,7 @@ inline void add_row(double *p, Row4 r) {
 // +F and its torque, sphere 1 -F and its torque (sphere_loads), each load on
 // a ghost atom only with newton_bond (the bond is on both ranks otherwise).
 #if defined(BONDLAW_LAMMPS_TARGET_CLONES)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones(BONDLAW_LAMMPS_CLONES)))
 #endif
 void BondBondlaw::add_loads(int count, const int *types, const int *sphere1, const int *sphere2,
                             const double *const (&force2)[3], const double *const (&torque1)[3],
@@ -885,13 +887,14 @@ void BondBondlaw::add_loads(int count, const int *types, const int *sphere1, con
 }
 
 // Built for the compiler's default target (-DBONDLAW_LAMMPS_ARCH=, what a
-// user's LAMMPS build gives), the batch loop is also compiled for AVX2
-// with everything it calls inlined, and the loader picks that clone on
-// machines that have it: the vectorized batch without -march. ("avx2", not
-// "arch=x86-64-v3": virtual machines often hide a v3 feature such as LZCNT,
-// and the v3 clone would never be picked.)
+// user's LAMMPS build gives), the batch loop is also compiled, with
+// everything it calls inlined, for x86-64-v4 (AVX-512: eight lanes and
+// masked selects), x86-64-v3 (AVX2 with FMA) and AVX2 alone (virtual
+// machines often hide a v3 feature such as LZCNT, and the v3 clone is then
+// never picked); the loader picks the first the machine runs: the
+// vectorized batch without -march.
 #if defined(BONDLAW_LAMMPS_TARGET_CLONES)
-__attribute__((target_clones("avx2", "default"), flatten))
+__attribute__((target_clones(BONDLAW_LAMMPS_CLONES), flatten))
 #endif
 void BondBondlaw::step_block(int start, int count, double dt) {
   int **bondlist = neighbor->bondlist;
