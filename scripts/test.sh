@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: gcc and clang with warnings
-# as errors, then once more under AddressSanitizer + UndefinedBehaviorSanitizer
+# as errors (with gcc also the LAMMPS bond style built for the default
+# target, and its pair decks), then once more under AddressSanitizer + UndefinedBehaviorSanitizer
 # (there without the slow cemented-sand test; the all-feature-set tests run
 # with gcc only).
 # Usage: scripts/test.sh [build-root]   (default: build-test)
@@ -20,6 +21,18 @@ run() {  # name, ctest arguments (quoted), then extra cmake arguments
 }
 
 run gcc "" -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON
+# The bond style as a user's LAMMPS build compiles it (the compiler's default
+# target: the batch and bond loop cloned for x86-64-v4, v3, AVX2 and the
+# baseline, which GCC warns about differently), then the decks that compare
+# its loads with the reference integrator's.
+dir="$root/gcc-default-target"
+echo "=== gcc, bond style for the default target ==="
+cmake -S . -B "$dir" -DBONDLAW_WARNINGS_AS_ERRORS=ON -DBONDLAW_BUILD_EXAMPLES=ON -DCMAKE_CXX_COMPILER=g++ \
+      -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=OFF -DBONDLAW_LAMMPS_ARCH= >/dev/null
+if cmake --build "$dir" --target help | grep lmp_bondlaw >/dev/null; then  # (not -q: pipefail)
+  cmake --build "$dir" -j"$jobs" --target lmp_bondlaw bonded_pair
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" -R "^lammps_(unbonded_pair|bonded_pair|outputs)$"
+fi
 # The 104-feature-set tests once, with gcc (their compilation is the suite's
 # largest); clang runs the named sets of test_batch.
 run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_BUILD_BENCHMARKS=ON \

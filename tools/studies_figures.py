@@ -14,6 +14,12 @@ the mean over the seeds:
         q and volumetric strain of one content at each confining stress
         (Fig. 16), and every content's peak states in the p-q plane with
         the least-squares line through them (Fig. 18)
+    tools/studies_figures.py envelopes OUT PICTURE STUDY:CONTENT[:LABEL]...
+        the peak states in the p-q plane of several series (e.g. the dense
+        and loose samples, or bonds with and without defects: Figs. 16b,
+        18, 19b), each joined point to point, with its least-squares line
+        and the secant slopes between neighbouring pressures (printed too:
+        a curved envelope has falling slopes)
     tools/studies_figures.py breakage OUT STUDY PICTURE
         per content, the fn of the bonds that broke by strain window
         (Fig. 23) and the mean shares fs2, fr2, ft2 of the failure
@@ -173,10 +179,7 @@ def pressures(out, study, picture, content):
     axes[0].set_ylabel("deviator stress q (kPa)")
     axes[1].set_ylabel("volumetric strain (%, compression positive)")
     for n, c in enumerate(sorted({c for c, _ in tests})):
-        points = sorted((np.mean([float(r["p_at_peak_kPa"]) for _, r in runs]),
-                         np.mean([float(r["peak_q_kPa"]) for _, r in runs])) for (cc, _), runs in tests.items()
-                        if cc == c)
-        p, q = np.array(points).T
+        p, q = peak_points(tests, c)
         slope, intercept = np.polyfit(p, q, 1)
         axes[2].plot(p, q, "o", color=f"C{n}")
         line = np.linspace(0, p.max() * 1.05, 2)
@@ -193,6 +196,49 @@ def pressures(out, study, picture, content):
         ax.set_xlabel("axial strain (%)")
     axes[0].legend(fontsize=8)
     fig.suptitle(title_of(tests[(content, levels[0])], study))
+    fig.tight_layout()
+    fig.savefig(picture, dpi=110)
+
+
+def peak_points(tests, content):
+    """(p, q) at the peaks of one content, mean over the seeds, by confining stress."""
+    points = sorted((np.mean([float(r["p_at_peak_kPa"]) for _, r in runs]),
+                     np.mean([float(r["peak_q_kPa"]) for _, r in runs])) for (c, _), runs in tests.items()
+                    if c == content)
+    if not points:
+        sys.exit(f"studies_figures: no test with {content:g} % bond content")
+    return np.array(points).T
+
+
+def envelopes(out, picture, series):
+    fig, axis = plt.subplots(figsize=(7, 5))
+    top = 0
+    for n, item in enumerate(series):
+        parts = item.split(":")
+        if len(parts) not in (2, 3):
+            sys.exit(f"studies_figures: '{item}' is not STUDY:CONTENT[:LABEL]")
+        study, content = parts[0], float(parts[1])
+        tests = tests_of(out, study)
+        p, q = peak_points(tests, content)
+        seeds = min(len(runs) for (c, _), runs in tests.items() if c == content)
+        e0 = np.mean([float(r["void_ratio"]) for (c, _), runs in tests.items() if c == content for _, r in runs])
+        label = parts[2] if len(parts) == 3 else f"{study}, {content:g} %"
+        slope, intercept = np.polyfit(p, q, 1)
+        secants = np.diff(q) / np.diff(p)
+        print(f"{label}: e0 {e0:.3f}, {seeds} seed(s); peaks (p, q) kPa "
+              + ", ".join(f"({a:.0f}, {b:.0f})" for a, b in zip(p, q))
+              + f"; line q = {intercept:.0f} + {slope:.3f} p; secant slopes " + ", ".join(f"{m:.3f}" for m in secants))
+        axis.plot(p, q, "o-", color=f"C{n}", label=f"{label} (e0 {e0:.2f}): q = {intercept:.0f} kPa + {slope:.2f} p")
+        line = np.linspace(0, p.max() * 1.05, 2)
+        axis.plot(line, intercept + slope * line, ":", color=f"C{n}")
+        top = max(top, p.max())
+    axis.set_xlim(0, top * 1.1)
+    axis.set_ylim(bottom=0)
+    axis.set_xlabel("mean stress p at the peak (kPa)")
+    axis.set_ylabel("peak deviator stress q (kPa)")
+    axis.set_title("peak states: points joined, least-squares lines dotted")
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(picture, dpi=110)
 
@@ -243,9 +289,15 @@ def breakage(out, study, picture):
 
 
 def main(argv):
-    if len(argv) < 4 or argv[1] not in ("table", "curves", "pressures", "breakage"):
+    if len(argv) < 4 or argv[1] not in ("table", "curves", "pressures", "envelopes", "breakage"):
         sys.exit(__doc__.strip())
-    what, out, study = argv[1:4]
+    what, out = argv[1:3]
+    if what == "envelopes":
+        if len(argv) < 5:
+            sys.exit(__doc__.strip())
+        envelopes(out, argv[3], argv[4:])
+        return
+    study = argv[3]
     if what == "table":
         table(out, study)
     elif what == "curves":
