@@ -174,6 +174,18 @@ double cement(Simulation& s, const bondlaw::CementationParameters<double>& c) {
          dem::solids_volume(s);
 }
 
+// The paper's beta_0 for a content (its Section 4 at w = 0.2, m0 = 0.1), on the dense and loose samples.
+std::string paper_beta_0(double content) {
+  struct Row {
+    double content, dense, loose;
+  };
+  constexpr Row rows[] = {{0.5, 0.235, 0.244}, {1, 0.29, 0.3}, {2, 0.348, 0.36}, {3, 0.387, 0.4}};
+  for (const Row& r : rows)
+    if (std::abs(content - r.content) < 1e-9)
+      return "paper: " + cli::format_number(r.dense) + " at e0 0.82, " + cli::format_number(r.loose) + " at 0.91";
+  return "the paper has 0.5, 1, 2 and 3 %";
+}
+
 struct Curve {
   double peak_q = 0, p_at_peak = 0, initial_stiffness = 0, residual_q = 0;
   double residual_p = 0;  // the mean stress at the end: residual_q / residual_p, the critical-state ratio if reached
@@ -189,8 +201,8 @@ Curve run_content(Simulation s, const Options& o, double content, double confini
       throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
                                cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
                                cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(c.beta_0) + ")");
-    std::printf("  bond content %.2f %%: beta_0 = %.3f (paper: 0.29 for 1 %%, 0.387 for 3 %%), %zu bonds\n", achieved,
-                c.beta_0, s.bonds.size());
+    std::printf("  bond content %.2f %%: beta_0 = %.3f (%s), %zu bonds\n", achieved, c.beta_0,
+                paper_beta_0(content).c_str(), s.bonds.size());
   } else {
     std::printf("  uncemented\n");
   }
