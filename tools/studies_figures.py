@@ -20,6 +20,11 @@ the mean over the seeds:
         18, 19b), each joined point to point, with its least-squares line
         and the secant slopes between neighbouring pressures (printed too:
         a curved envelope has falling slopes)
+    tools/studies_figures.py windows OUT STUDY [WIDTH_PERCENT]
+        per test, over windows of axial strain (default 5 % wide): q, q/p
+        (p = confining + q/3, the drained triaxial test) and the dilation
+        rate, each sample's window mean, then mean +- standard deviation
+        over the seeds (the critical state: q and volume constant)
     tools/studies_figures.py breakage OUT STUDY PICTURE
         per content, the fn of the bonds that broke by strain window
         (Fig. 23) and the mean shares fs2, fr2, ft2 of the failure
@@ -58,10 +63,15 @@ def tests_of(out, study):
     return tests
 
 
+def curve_file(seed_dir, row):
+    """A test's curve, <test>_<tag>.csv, or gzipped as some are committed."""
+    path = os.path.join(seed_dir, f"{row['test']}_{row['file_tag']}.csv")
+    return path if os.path.exists(path) else path + ".gz"
+
+
 def curves_of(runs):
     """The seeds' curves of one test, cut to the shortest (the rows are at the same steps)."""
-    curves = [np.genfromtxt(os.path.join(d, f"{r['test']}_{r['file_tag']}.csv"), delimiter=",", names=True)
-              for d, r in runs]
+    curves = [np.genfromtxt(curve_file(d, r), delimiter=",", names=True) for d, r in runs]
     rows = min(len(c) for c in curves)
     return [c[:rows] for c in curves]
 
@@ -243,6 +253,26 @@ def envelopes(out, picture, series):
     fig.savefig(picture, dpi=110)
 
 
+def windows(out, study, width):
+    print("| test | seeds | axial strain | q (kPa) | q/p | dilation rate -d(volumetric)/d(axial) |")
+    print("|---|---|---|---|---|---|")
+    for (content, confining), runs in tests_of(out, study).items():
+        label = label_of(content, confining, runs[0][1]["test"])
+        curves = curves_of(runs)
+        strain = 100 * curves[0]["axial_strain"]
+        for lo in np.arange(0, strain[-1] - width + 1e-9, width):
+            inside = (strain >= lo) & (strain <= lo + width)
+            first, last = np.flatnonzero(inside)[[0, -1]]
+            per_seed = np.array([(c["q_kPa"][inside].mean(),
+                                  np.mean(c["q_kPa"][inside] / (confining + c["q_kPa"][inside] / 3)),
+                                  -(c["volumetric_strain"][last] - c["volumetric_strain"][first])
+                                  / (c["axial_strain"][last] - c["axial_strain"][first])) for c in curves])
+            sd = per_seed.std(axis=0, ddof=1) if len(curves) > 1 else np.zeros(3)
+            m = per_seed.mean(axis=0)
+            print(f"| {label} | {len(curves)} | {lo:g}-{lo + width:g} % | {m[0]:.1f} +- {sd[0]:.1f} "
+                  f"| {m[1]:.3f} +- {sd[1]:.3f} | {m[2]:.3f} +- {sd[2]:.3f} |")
+
+
 def breakage(out, study, picture):
     tests = tests_of(out, study)
     windows = [(0, 1), (1, 5), (5, 15), (15, 100)]
@@ -289,7 +319,7 @@ def breakage(out, study, picture):
 
 
 def main(argv):
-    if len(argv) < 4 or argv[1] not in ("table", "curves", "pressures", "envelopes", "breakage"):
+    if len(argv) < 4 or argv[1] not in ("table", "curves", "pressures", "envelopes", "windows", "breakage"):
         sys.exit(__doc__.strip())
     what, out = argv[1:3]
     if what == "envelopes":
@@ -300,6 +330,8 @@ def main(argv):
     study = argv[3]
     if what == "table":
         table(out, study)
+    elif what == "windows":
+        windows(out, study, float(argv[4]) if len(argv) > 4 else 5.0)
     elif what == "curves":
         curves(out, study, argv[4], float(argv[5]) if len(argv) > 5 else None)
     elif what == "pressures":
