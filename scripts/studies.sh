@@ -44,6 +44,7 @@ fig16_dense|16a and 18: dense at four confining stresses|dense|1|--contents 0,1,
 fig16_loose|16b: loose at four confining stresses|loose|1|--contents 0,1,3 --confining 50e3,100e3,200e3,400e3
 fig17|17: unconfined compression|dense|1|--contents 0,1,3 --test unconfined
 fig19_defects|19b: defects 0.3|dense|1|--contents 1 --defects 0.3 --confining 50e3,100e3,200e3,400e3
+fig19_defects_05|19b: defects 0.5|dense|1|--contents 1 --defects 0.5 --confining 50e3,100e3,200e3,400e3
 fig21|21: stress-dilatancy at 200 kPa (0.5 %) to 15 %|dense|2|--contents 0.5 --confining 200e3 --axial-strain 15
 fig22|22: unbreakable from 1 %|dense|1|--contents 1 --unbreakable-from 1
 EOF

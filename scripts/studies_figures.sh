@@ -21,11 +21,12 @@ figures=docs/figures
 echo "== envelopes (Figs. 16b, 18, 19b) =="
 "$py" tools/studies_figures.py envelopes "$out" "$figures/studies_envelopes_5000.png" \
   "fig16_dense:0:dense, uncemented" "fig16_dense:1:dense, 1 %" "fig16_dense:3:dense, 3 %" \
-  "fig19_defects:1:dense, 1 %, defects 0.3" "fig16_loose:0:loose, uncemented" "fig16_loose:1:loose, 1 %" \
+  "fig19_defects:1:dense, 1 %, defects 0.3" "fig19_defects_05:1:dense, 1 %, defects 0.5" \
+  "fig16_loose:0:loose, uncemented" "fig16_loose:1:loose, 1 %" \
   "fig16_loose:3:loose, 3 %"
 echo "== critical_state (the host sand to 40 %) =="
 "$py" tools/studies_figures.py windows "$out" critical_state
-for study in fig10 fig16_dense fig16_loose fig17 fig19_defects fig21; do
+for study in fig10 fig16_dense fig16_loose fig17 fig19_defects fig19_defects_05 fig21; do
   echo "== $study =="
   "$py" tools/studies_figures.py table "$out" "$study"
 done
