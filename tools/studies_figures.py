@@ -63,15 +63,16 @@ def tests_of(out, study):
     return tests
 
 
-def curve_file(seed_dir, row):
-    """A test's curve, <test>_<tag>.csv, or gzipped as some are committed."""
-    path = os.path.join(seed_dir, f"{row['test']}_{row['file_tag']}.csv")
+def seed_file(seed_dir, name):
+    """SEED_DIR/NAME, or NAME.gz where it was committed gzipped (docs/studies)."""
+    path = os.path.join(seed_dir, name)
     return path if os.path.exists(path) else path + ".gz"
 
 
 def curves_of(runs):
     """The seeds' curves of one test, cut to the shortest (the rows are at the same steps)."""
-    curves = [np.genfromtxt(curve_file(d, r), delimiter=",", names=True) for d, r in runs]
+    curves = [np.genfromtxt(seed_file(d, f"{r['test']}_{r['file_tag']}.csv"), delimiter=",", names=True)
+              for d, r in runs]
     rows = min(len(c) for c in curves)
     return [c[:rows] for c in curves]
 
@@ -85,8 +86,12 @@ def spread(values, digits=0):
     return f"{f.format(v.mean())} ({f.format(v.min())}-{f.format(v.max())})"
 
 
+def content_name(content):
+    return "uncemented" if content == 0 else f"{content:g} %"
+
+
 def label_of(content, confining, test):
-    name = "uncemented" if content == 0 else f"{content:g} %"
+    name = content_name(content)
     return name if test == "unconfined" else f"{name}, {confining:g} kPa"
 
 
@@ -193,9 +198,8 @@ def pressures(out, study, picture, content):
         slope, intercept = np.polyfit(p, q, 1)
         axes[2].plot(p, q, "o", color=f"C{n}")
         line = np.linspace(0, p.max() * 1.05, 2)
-        name = "uncemented" if c == 0 else f"{c:g} %"
         axes[2].plot(line, intercept + slope * line, color=f"C{n}",
-                     label=f"{name}: q = {intercept:.0f} kPa + {slope:.2f} p")
+                     label=f"{content_name(c)}: q = {intercept:.0f} kPa + {slope:.2f} p")
     axes[2].set_xlabel("mean stress p at the peak (kPa)")
     axes[2].set_ylabel("peak deviator stress q (kPa)")
     axes[2].set_title("peak states (Fig. 18)")
@@ -275,22 +279,19 @@ def windows(out, study, width):
 
 def breakage(out, study, picture):
     tests = tests_of(out, study)
-    windows = [(0, 1), (1, 5), (5, 15), (15, 100)]
+    strain_windows = [(0, 1), (1, 5), (5, 15), (15, 100)]
     cemented = sorted(k for k in tests if k[0] > 0)
     fig, axes = plt.subplots(2, len(cemented), figsize=(4 * len(cemented), 7.5), squeeze=False)
     bins = np.linspace(0, 0.5, 41)  # fn above 0.5: counted in the legend, not drawn
     for col, key in enumerate(cemented):
         events = []
         for d, r in tests[key]:
-            path = os.path.join(d, f"breakage_{r['file_tag']}.csv")
-            if not os.path.exists(path):
-                path += ".gz"  # as committed in docs/studies
-            data = np.genfromtxt(path, delimiter=",", names=True)
+            data = np.genfromtxt(seed_file(d, f"breakage_{r['file_tag']}.csv"), delimiter=",", names=True)
             events.append(np.atleast_1d(data))
         e = np.concatenate(events)
         strain = 100 * e["axial_strain"]
         shares = []
-        for n, (lo, hi) in enumerate(windows):
+        for n, (lo, hi) in enumerate(strain_windows):
             inside = (strain >= lo) & (strain < hi)
             if inside.sum() == 0:
                 continue
