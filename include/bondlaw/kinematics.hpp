@@ -47,31 +47,41 @@ struct ContactLoads {
 
 #undef BONDLAW_PLAIN_MEMBER
 
-// From the two spheres' positions x, velocities v, angular velocities w and
-// radii R. frame_rotation is the pair's rigid rotation over dt: the rate of
-// the normal (n x dn/dt) plus the mean spin of the two spheres about n.
+// From the branch vector x2 - x1 between the centres, the velocity
+// difference v2 - v1, the angular velocities w and the radii R: what a host
+// that gathers the pair's differences has (and what contact_kinematics
+// computes through). frame_rotation is the pair's rigid rotation over dt:
+// the rate of the normal (n x dn/dt) plus the mean spin of the two spheres
+// about n.
 template <class T>
-BONDLAW_HOST_DEVICE inline ContactKinematics<T> contact_kinematics(const Vec3<T>& x1, const Vec3<T>& v1,
-                                                                   const Vec3<T>& w1, T R1, const Vec3<T>& x2,
-                                                                   const Vec3<T>& v2, const Vec3<T>& w2, T R2,
-                                                                   T dt) noexcept {
+BONDLAW_HOST_DEVICE inline ContactKinematics<T> relative_contact_kinematics(const Vec3<T>& branch,
+                                                                            const Vec3<T>& relative_velocity,
+                                                                            const Vec3<T>& w1, T R1,
+                                                                            const Vec3<T>& w2, T R2, T dt) noexcept {
   ContactKinematics<T> k;
-  const Vec3<T> branch = x2 - x1;
   const T distance = norm(branch);
   k.normal = branch * (T(1) / distance);
   k.overlap = R1 + R2 - distance;
   const T arm1 = R1 - k.overlap / T(2), arm2 = R2 - k.overlap / T(2);
-  const Vec3<T> point1 = v1 + cross(w1, k.normal * arm1);
-  const Vec3<T> point2 = v2 + cross(w2, k.normal * (-arm2));
-  k.contact_velocity = point1 - point2;
+  // v1 + w1 x (arm1 n) - (v2 + w2 x (-arm2 n)): each sphere's velocity at the contact point.
+  k.contact_velocity = cross(w1 * arm1 + w2 * arm2, k.normal) - relative_velocity;
   k.relative_angular_velocity = w1 - w2;
-  const Vec3<T> normal_rate = (v2 - v1 - k.normal * dot(v2 - v1, k.normal)) * (T(1) / distance);
+  const Vec3<T> normal_rate = (relative_velocity - k.normal * dot(relative_velocity, k.normal)) * (T(1) / distance);
   const T mean_spin = dot(w1 + w2, k.normal) / T(2);
   k.frame_rotation = (cross(k.normal, normal_rate) + k.normal * mean_spin) * dt;
   k.radius1 = R1;
   k.radius2 = R2;
   k.dt = dt;
   return k;
+}
+
+// From the two spheres' positions x, velocities v, angular velocities w and radii R.
+template <class T>
+BONDLAW_HOST_DEVICE inline ContactKinematics<T> contact_kinematics(const Vec3<T>& x1, const Vec3<T>& v1,
+                                                                   const Vec3<T>& w1, T R1, const Vec3<T>& x2,
+                                                                   const Vec3<T>& v2, const Vec3<T>& w2, T R2,
+                                                                   T dt) noexcept {
+  return relative_contact_kinematics(x2 - x1, v2 - v1, w1, R1, w2, R2, dt);
 }
 
 template <class T>

@@ -837,10 +837,12 @@ inline void add_row(double *p, Row4 r) {
 // The loads of one batch added to the atoms a row at a time: sphere 2 gets
 // +F and its torque, sphere 1 -F and its torque (sphere_loads), each load on
 // a ghost atom only with newton_bond (the bond is on both ranks otherwise).
+// A bond broken before this step (type 0 since) carries exact zeros: added
+// all the same, so that the bond list's types need not be read.
 #if defined(BONDLAW_LAMMPS_TARGET_CLONES)
 __attribute__((target_clones(BONDLAW_LAMMPS_CLONES)))
 #endif
-void BondBondlaw::add_loads(int count, const int *types, const int *sphere1, const int *sphere2,
+void BondBondlaw::add_loads(int count, const int *sphere1, const int *sphere2,
                             const double *const (&force2)[3], const double *const (&torque1)[3],
                             const double *const (&torque2)[3]) {
   double *f = atom->f[0], *torque = atom->torque[0];
@@ -857,7 +859,6 @@ void BondBondlaw::add_loads(int count, const int *types, const int *sphere1, con
     add_row(torque + 3 * run_atom, run_torque);
   };
   const auto add_bond = [&](int j, Row4 force_2, Row4 torque_1, Row4 torque_2) {
-    if (types[j] <= 0) return;
     const int a = sphere1[j], b = sphere2[j];
     if (a != run_atom) {
       flush();
@@ -900,9 +901,12 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   int **bondlist = neighbor->bondlist;
   // LAMMPS's per-atom arrays are contiguous rows: index them from their first element.
   const double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0], *radius = atom->radius;
-  int types[block];
   const int *sphere1 = &sphere1_[std::size_t(start)], *sphere2 = &sphere2_[std::size_t(start)];
-  for (int j = 0; j < count; ++j) types[j] = bondlist[start + j][2];  // before breakage switches it
+  // The types, before breakage switches them, only where something reads them.
+  int types[block];
+  const bool with_types = post_failure_type_ > 0 || evflag;
+  if (with_types)
+    for (int j = 0; j < count; ++j) types[j] = bondlist[start + j][2];
   // The batch's columns, in the library's table order: kinematics after the
   // torques, then the loads.
   int row = torque_columns;
@@ -926,47 +930,48 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   double(*g)[column_stride] = gather_;
   const int in_fours = highest_atom_ < atom->nmax - 1 ? count & ~3 : 0;
   for (int j = 0; j < in_fours; j += 4) {
-    const int *a = sphere1 + j, *b = sphere2 + j;
+    // The rows' offsets in locals: the column stores (memcpy) may alias any
+    // memory, and would otherwise make the compiler reload every index.
+    std::ptrdiff_t a[4], b[4];
+    for (int m = 0; m < 4; ++m) a[m] = sphere1[j + m], b[m] = sphere2[j + m];
     Row4 row1[4], row2[4];
-    const auto gather = [&](const double *rows, const int *atoms, Row4(&out)[4]) {
+    const auto gather = [&](const double *rows, const std::ptrdiff_t(&atoms)[4], Row4(&out)[4]) {
       for (int m = 0; m < 4; ++m) out[m] = load4(rows + 3 * atoms[m]);
     };
+    for (int m = 0; m < 4; ++m) {
+      g[12][j + m] = radius[a[m]];
+      g[13][j + m] = radius[b[m]];
+    }
     gather(x, a, row1);
     gather(x, b, row2);
     for (int m = 0; m < 4; ++m) row2[m] -= row1[m];  // the branch vector x_b - x_a
     rows_to_columns(row2, &g[0][j], &g[1][j], &g[2][j]);
     gather(v, a, row1);
-    rows_to_columns(row1, &g[3][j], &g[4][j], &g[5][j]);
+    gather(v, b, row2);
+    for (int m = 0; m < 4; ++m) row2[m] -= row1[m];  // the velocity difference v_b - v_a
+    rows_to_columns(row2, &g[3][j], &g[4][j], &g[5][j]);
     gather(omega, a, row1);
     rows_to_columns(row1, &g[6][j], &g[7][j], &g[8][j]);
-    gather(v, b, row2);
-    rows_to_columns(row2, &g[9][j], &g[10][j], &g[11][j]);
     gather(omega, b, row2);
-    rows_to_columns(row2, &g[12][j], &g[13][j], &g[14][j]);
-    for (int m = 0; m < 4; ++m) {
-      g[15][j + m] = radius[a[m]];
-      g[16][j + m] = radius[b[m]];
-    }
+    rows_to_columns(row2, &g[9][j], &g[10][j], &g[11][j]);
   }
   for (int j = in_fours; j < count; ++j) {
     const int a = sphere1[j], b = sphere2[j];
     for (int c = 0; c < 3; ++c) {
       g[c][j] = x[3 * b + c] - x[3 * a + c];
-      g[3 + c][j] = v[3 * a + c];
+      g[3 + c][j] = v[3 * b + c] - v[3 * a + c];
       g[6 + c][j] = omega[3 * a + c];
-      g[9 + c][j] = v[3 * b + c];
-      g[12 + c][j] = omega[3 * b + c];
+      g[9 + c][j] = omega[3 * b + c];
     }
-    g[15][j] = radius[a];
-    g[16][j] = radius[b];
+    g[12][j] = radius[a];
+    g[13][j] = radius[b];
   }
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
-    // contact_kinematics with sphere 1 at the origin: the same branch vector, the same numbers.
-    const Kinematics k = bondlaw::contact_kinematics(V{}, V{g[3][j], g[4][j], g[5][j]}, V{g[6][j], g[7][j], g[8][j]},
-                                                     g[15][j], V{g[0][j], g[1][j], g[2][j]},
-                                                     V{g[9][j], g[10][j], g[11][j]},
-                                                     V{g[12][j], g[13][j], g[14][j]}, g[16][j], dt);
+    // contact_kinematics from the same differences: the same numbers.
+    const Kinematics k = bondlaw::relative_contact_kinematics(V{g[0][j], g[1][j], g[2][j]}, V{g[3][j], g[4][j], g[5][j]},
+                                                              V{g[6][j], g[7][j], g[8][j]}, g[12][j],
+                                                              V{g[9][j], g[10][j], g[11][j]}, g[13][j], dt);
     kinematics_out.set(std::size_t(j), k);
   }
   const bondlaw::ContactView<double, features> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
@@ -1003,7 +1008,7 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   }
   const double *force2[3] = {loads.force[0], loads.force[1], loads.force[2]};
   const double *rows1[3] = {torque1[0], torque1[1], torque1[2]}, *rows2[3] = {torque2[0], torque2[1], torque2[2]};
-  add_loads(count, types, sphere1, sphere2, force2, rows1, rows2);
+  add_loads(count, sphere1, sphere2, force2, rows1, rows2);
   if (evflag)
     for (int j = 0; j < count; ++j) {
       if (types[j] <= 0) continue;

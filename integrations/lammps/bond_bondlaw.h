@@ -148,7 +148,7 @@ class BondBondlaw : public Bond {
   void compute_setup();
   void check_time_step();
   void step_block(int start, int count, double dt);
-  void add_loads(int count, const int *types, const int *sphere1, const int *sphere2, const double *const (&force2)[3],
+  void add_loads(int count, const int *sphere1, const int *sphere2, const double *const (&force2)[3],
                  const double *const (&torque1)[3], const double *const (&torque2)[3]);
   // The loads of a bond (or post-failure contact) of this type and state at k, the state unchanged.
   Loads loads_now(int type, const Law::State &state, const Law::Bond &bond, const Kinematics &k) const;
@@ -206,7 +206,7 @@ class BondBondlaw : public Bond {
   static constexpr int load_columns = bondlaw::column_count<bondlaw::LoadsView<double>>();
   static constexpr int column_stride = block + 8;
   alignas(64) double batch_[torque_columns + kinematics_columns + load_columns][column_stride] = {};
-  alignas(64) double gather_[17][column_stride] = {};  // the atoms' rows of one batch
+  alignas(64) double gather_[14][column_stride] = {};  // the atoms' rows of one batch
   std::uint8_t batch_flags_[block] = {};
 };
 

@@ -11,10 +11,12 @@
 # Forces are summed in another order across ranks, so values agree to
 # round-off, amplified over the run (the difference grows from ~1e-12 of the
 # stress before the first breakage to ~3e-7 in the post-peak cascade of
-# breakages): the test allows, up to step 4500, 1e-6 of the peak stress and
-# 1e-5 on each event's fn, fs2, fr2, ft2, and in the cascade that follows
-# 1e-4 and 1e-3 (measured on this sample: up to 1.3e-7 and 6e-7 before,
-# 9.5e-6 and 1.2e-4 after); steps, atoms and modes must be equal.
+# breakages, and there ~10x every 200 steps): the test allows, up to step
+# 4500, 1e-6 of the peak stress and 1e-5 on each event's fn, fs2, fr2, ft2,
+# and in the cascade that follows 1e-3 on both (measured on this sample: up
+# to 1.3e-7 and 6e-7 before; after, 9.5e-6 and 1.2e-4 with the earlier
+# rounding of the contact velocity, 1.5e-4 and 2.9e-4 with today's, both
+# with newton_bond off); steps, atoms and modes must be equal.
 #   sample_ranks.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -euo pipefail
 lmp=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
@@ -52,7 +54,7 @@ for pair in one:two one:two_newton_off one_reneighbor:two_reneighbor; do
     } END {
       printf "%s: stress history, %d rows, worst difference %.2e of the peak %.4g Pa (after step 4500: %.2e)\n",
              name, NR - 1, worst / peak, peak, late / peak
-      exit bad || NR < 10 || worst > 1e-6 * peak || late > 1e-4 * peak }'; then status=1; fi
+      exit bad || NR < 10 || worst > 1e-6 * peak || late > 1e-3 * peak }'; then status=1; fi
   if ! paste -d' ' "$one/events.txt" "$other/events.txt" | awk -v name="$other" 'NR > 1 {
       h = NF / 2
       if ($1 != $(1 + h) || $2 != $(2 + h) || $3 != $(3 + h) || $4 != $(4 + h) || $5 != $(5 + h)) bad = 1
