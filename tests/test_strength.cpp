@@ -127,6 +127,42 @@ TEST_CASE_TEMPLATE("the tabulated envelope bounds lie below Eq. 12 everywhere", 
     }
 }
 
+// The failure check reads a bin's three bounds from one packed word: each
+// decoded bound at or above the tabulated one (never a weaker proof), within
+// the code's rounding (2^-10 for double, 2^-13 for float), +inf kept, and
+// still below Eq. 12 over its bin; for the paper's fit and one whose rolling
+// envelope nears 0 over many bins (k3 = 12: bounds beyond float's range).
+TEST_CASE_TEMPLATE("the packed envelope bounds decode to the tabulated ones, rounded up", T, float, double) {
+  using Fit = bondlaw::FailureFit<T>;
+  typename Fit::Values steep;
+  steep.rolling = {T(0), T(0.4), T(12)};
+  const T rounding = std::is_same_v<T, double> ? T(1) / T(1024) : T(1) / T(8192);
+  for (const auto& values : {typename Fit::Values{}, steep}) {
+    const Fit fit(values);
+    const bondlaw::EnvelopeFit<T> envelopes[3] = {fit->shear, fit->rolling, fit->twisting};
+    int infinite = 0;
+    for (int b = 0; b < Fit::bins; ++b)
+      for (int d = 0; d < 3; ++d) {
+        const T table = fit.inverse_squared_lower_bounds(d)[b];
+        const T decoded = Fit::unpack_bound(fit.packed_bounds()[b], d);
+        INFO("bin ", b, " direction ", d, " table ", table, " decoded ", decoded);
+        if (std::isinf(table)) {
+          CHECK(std::isinf(decoded));
+          ++infinite;
+          continue;
+        }
+        CHECK(decoded >= table);
+        CHECK(decoded <= table * (T(1) + rounding));
+        for (int i = 0; i <= 200; ++i) {  // a valid bound over the whole bin, both ends included
+          const T fn = (T(b) + T(i) / T(200)) / T(Fit::bins);
+          const T S = envelopes[d](fn);
+          CHECK(S * S * decoded >= T(1));
+        }
+      }
+    CHECK(infinite > 0);  // the rolling envelope is 0 at fn = 1 (k1 = 0) in both fits
+  }
+}
+
 // The batched pass reads the bin from the bits of 2^52 + floor(fn bins) where
 // it cannot convert to a 64-bit integer: the same bin everywhere on [0, 1],
 // bin edges included.

@@ -96,28 +96,37 @@ struct IntBin {
 
 // Eq. 13's fast bound: the sum of the squared load ratios over the tabulated
 // lower bounds of Eq. 12 in fn's bin (below 1: the bond is intact). For fn
-// in [0, 1]; `bin_of` maps fn to its bin (an index type of the caller's choice).
-template <class T, class BinOf>
+// in [0, 1]; `bin_of` maps fn to its bin (an index type of the caller's
+// choice). The scalar check reads the three tables; `packed` reads the bin's
+// one word instead (the batched pass: one vector gather, not three), whose
+// bounds are the same rounded up by at most 2^-10 (FailureFit::packed_bounds).
+template <bool packed = false, class T, class BinOf>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE T envelope_upper_bound(const FailureFit<T>& fit, const BondStrength<T>& s, T fn,
                                                          T Fs_squared, T Mr_squared, T Mt_squared,
                                                          BinOf bin_of) noexcept {
   const auto bin = bin_of(fn);
   const T nr2 = s.inv_normal_range * s.inv_normal_range;
   const T mr2 = s.inv_moment_range * s.inv_moment_range;
-  return envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared, fit.inverse_squared_lower_bounds(0)[bin],
-                        fit.inverse_squared_lower_bounds(1)[bin], fit.inverse_squared_lower_bounds(2)[bin]);
+  if constexpr (packed) {
+    const std::uint64_t word = fit.packed_bounds()[bin];
+    return envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared, FailureFit<T>::unpack_bound(word, 0),
+                          FailureFit<T>::unpack_bound(word, 1), FailureFit<T>::unpack_bound(word, 2));
+  } else {
+    return envelope_bound(nr2, mr2, Fs_squared, Mr_squared, Mt_squared, fit.inverse_squared_lower_bounds(0)[bin],
+                          fit.inverse_squared_lower_bounds(1)[bin], fit.inverse_squared_lower_bounds(2)[bin]);
+  }
 }
 
-// The same decision branch-free (the batched pass): true where the bound
-// proves the bond intact; false for NaN (from 0 * inf or a NaN fn: the exact
-// check decides), which the clamp, in this order, sends to the last bin
-// rather than an undefined index.
+// The same decision branch-free (the batched pass, from the packed bounds):
+// true where the bound proves the bond intact; false for NaN (from 0 * inf or
+// a NaN fn: the exact check decides), which the clamp, in this order, sends
+// to the last bin rather than an undefined index.
 template <class T, class BinOf>
 BONDLAW_HOST_DEVICE BONDLAW_INLINE bool bound_proves_intact(const FailureFit<T>& fit, const BondStrength<T>& s, T fn,
                                                             T Fs_squared, T Mr_squared, T Mt_squared,
                                                             BinOf bin_of) noexcept {
-  const T upper = envelope_upper_bound(fit, s, std::max(T(0), std::min(T(1), fn)), Fs_squared, Mr_squared,
-                                       Mt_squared, bin_of);
+  const T upper = envelope_upper_bound<true>(fit, s, std::max(T(0), std::min(T(1), fn)), Fs_squared, Mr_squared,
+                                             Mt_squared, bin_of);
   return (fn > T(0)) & (fn < T(1)) & (upper < T(1));  // & not &&: no branches
 }
 }  // namespace detail

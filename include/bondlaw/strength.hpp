@@ -107,6 +107,9 @@ class FailureFit {
     tabulate(v.shear, inv_sq_lower_[0]);
     tabulate(v.rolling, inv_sq_lower_[1]);
     tabulate(v.twisting, inv_sq_lower_[2]);
+    for (std::size_t b = 0; b < bins; ++b)
+      packed_[b] = std::uint64_t(packed_code(inv_sq_lower_[0][b])) << 42 |
+                   std::uint64_t(packed_code(inv_sq_lower_[1][b])) << 21 | packed_code(inv_sq_lower_[2][b]);
   }
 
   BONDLAW_HOST_DEVICE const Values& values() const noexcept { return values_; }
@@ -116,6 +119,19 @@ class FailureFit {
   // 2 = twisting; +inf where the bound is 0 (the envelope touches 0 there).
   BONDLAW_HOST_DEVICE const T* inverse_squared_lower_bounds(int direction) const noexcept {
     return inv_sq_lower_[direction].data();
+  }
+
+  // The three bounds of each bin in one 64-bit word, so that the batched
+  // pass reads a bin with one vector gather, not three (docs/performance.md).
+  // Each bound is the top 21 bits of its magnitude (exponent and leading
+  // mantissa bits: 10 of double's, 13 of float's), rounded up, at bits 42, 21
+  // and 0 for directions 0, 1, 2: a decoded bound is never below the
+  // tabulated one, and at most 2^-10 (float: 2^-13) above it; +inf stays +inf.
+  using Word = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  BONDLAW_HOST_DEVICE const std::uint64_t* packed_bounds() const noexcept { return packed_.data(); }
+  BONDLAW_HOST_DEVICE static T unpack_bound(std::uint64_t word, int direction) noexcept {
+    const std::uint64_t code = (word >> (21 * (2 - direction))) & 0x1FFFFFu;
+    return std::bit_cast<T>(static_cast<Word>(static_cast<Word>(code) << dropped_bits));
   }
 
   // The bin of fn in [0, 1]. Index: any integer type (the batched pass picks
@@ -162,8 +178,17 @@ class FailureFit {
     }
   }
 
+  // A bound's code: its bits less the sign and the `dropped_bits` lowest
+  // mantissa bits, rounded up (a carry into the exponent is exact; the
+  // largest finite values go to +inf, still above the bound).
+  static constexpr int dropped_bits = sizeof(T) == 8 ? 42 : 10;
+  static Word packed_code(T bound) noexcept {
+    return static_cast<Word>((std::bit_cast<Word>(bound) + ((Word(1) << dropped_bits) - 1)) >> dropped_bits);
+  }
+
   Values values_;
   std::array<std::array<T, bins>, 3> inv_sq_lower_{};
+  std::array<std::uint64_t, bins> packed_{};
 };
 
 // Per-bond strength constants (Eqs. 9-11), with the reciprocals the check needs.
