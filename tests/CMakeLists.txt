@@ -77,6 +77,16 @@ if(BONDLAW_HAVE_MARCH_NATIVE)
   target_compile_options(test_contact_native PRIVATE -march=native -ffp-contract=off)
   add_test(NAME contact_native COMMAND test_contact_native)
 endif()
+# And with pass 1 cloned for x86-64-v4, v3, AVX2 and the baseline (GCC's
+# target_clones), as a host built for the baseline target clones it: the
+# clone the loader picks here must match the scalar step bit for bit too.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT BONDLAW_SANITIZE)
+  add_executable(test_batch_clones test_batch_clones.cpp)
+  target_link_libraries(test_batch_clones PRIVATE bondlaw::bondlaw bondlaw_test_main doctest::doctest
+                        bondlaw_project_flags)
+  target_compile_options(test_batch_clones PRIVATE -ffp-contract=off -fno-trapping-math)
+  add_test(NAME batch_clones COMMAND test_batch_clones)
+endif()
 
 # The batched pass once more for AVX2 without AVX-512, where its bin index
 # comes from the bits (FailureFit::wide_bin_of) and GCC needs

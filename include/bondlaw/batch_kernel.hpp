@@ -30,7 +30,9 @@
 // #define BONDLAW_KERNEL_TARGETS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "avx2", "default")))
 // (GCC's function multiversioning; the loader picks the first clone the
 // machine runs). Default: the build's own target only.
-#ifndef BONDLAW_KERNEL_TARGETS
+#ifdef BONDLAW_KERNEL_TARGETS
+#define BONDLAW_KERNEL_CLONED 1  // the preprocessor sees the baseline, not the clones' targets (LaneBin)
+#else
 #define BONDLAW_KERNEL_TARGETS
 #endif
 
@@ -52,15 +54,20 @@ namespace detail {
 
 // The fast bound's bin as wide as the number type where the vector units
 // convert to it, from the bits where they can only round (docs/performance.md).
+// A cloned kernel is compiled for targets its macros do not name: from the
+// bits, which every clone that vectorizes can do (a 32-bit bin there made
+// GCC step 16 contacts at a time and spill).
 template <class T>
 struct LaneBin {
   using Lane = std::conditional_t<sizeof(T) >= 8, std::int64_t, std::int32_t>;
-#if !defined(__AVX512DQ__) && defined(__SSE4_1__)
+#if (!defined(__AVX512DQ__) && defined(__SSE4_1__)) || defined(BONDLAW_KERNEL_CLONED)
   static constexpr bool from_bits = sizeof(T) == 8;
 #else
   static constexpr bool from_bits = false;
 #endif
 #if defined(__AVX512DQ__) || defined(__SSE4_1__) || !(defined(__x86_64__) || defined(__i386__))
+  using Index = Lane;
+#elif defined(BONDLAW_KERNEL_CLONED)  // (a separate line: the compile_batch_vectorized test reads this file by lines)
   using Index = Lane;
 #else
   using Index = int;

@@ -969,9 +969,9 @@ void BondBondlaw::step_block(int start, int count, double dt) {
   BONDLAW_VECTORIZE
   for (int j = 0; j < count; ++j) {
     // contact_kinematics from the same differences: the same numbers.
-    const Kinematics k = bondlaw::relative_contact_kinematics(V{g[0][j], g[1][j], g[2][j]}, V{g[3][j], g[4][j], g[5][j]},
-                                                              V{g[6][j], g[7][j], g[8][j]}, g[12][j],
-                                                              V{g[9][j], g[10][j], g[11][j]}, g[13][j], dt);
+    const V branch{g[0][j], g[1][j], g[2][j]}, velocity_difference{g[3][j], g[4][j], g[5][j]};
+    const Kinematics k = bondlaw::relative_contact_kinematics(branch, velocity_difference, V{g[6][j], g[7][j], g[8][j]},
+                                                              g[12][j], V{g[9][j], g[10][j], g[11][j]}, g[13][j], dt);
     kinematics_out.set(std::size_t(j), k);
   }
   const bondlaw::ContactView<double, features> contacts = bonds_.view().slice(std::size_t(start), std::size_t(count));
