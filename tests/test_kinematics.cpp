@@ -33,8 +33,6 @@ TEST_CASE_TEMPLATE("sphere_loads: force balance and torques about each centre", 
   CHECK(s.torque2.z == doctest::Approx(0.25));
 }
 
-
-
 // The kinematics' definitions evaluated in long double from the spheres'
 // states: each sphere's velocity at the contact point (lever arms R - un/2),
 // the normal's rate and the mean spin about it.

@@ -67,7 +67,7 @@ struct LaneBin {
 #endif
 #if defined(__AVX512DQ__) || defined(__SSE4_1__) || !(defined(__x86_64__) || defined(__i386__))
   using Index = Lane;
-#elif defined(BONDLAW_KERNEL_CLONED)  // (a separate line: the compile_batch_vectorized test reads this file by lines)
+#elif defined(BONDLAW_KERNEL_CLONED)  // not a continued #if: compile_batch_vectorized reads this file as lines
   using Index = Lane;
 #else
   using Index = int;

@@ -15,8 +15,8 @@
 # 4500, 1e-6 of the peak stress and 1e-5 on each event's fn, fs2, fr2, ft2,
 # and in the cascade that follows 1e-3 on both (measured on this sample: up
 # to 1.3e-7 and 6e-7 before; after, 9.5e-6 and 1.2e-4 with the earlier
-# rounding of the contact velocity, 1.5e-4 and 2.9e-4 with today's, both
-# with newton_bond off); steps, atoms and modes must be equal.
+# rounding of the contact velocity, 1.5e-4 and 2.9e-4 with the current one,
+# both with newton_bond off); steps, atoms and modes must be equal.
 #   sample_ranks.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -euo pipefail
 lmp=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
