@@ -42,6 +42,7 @@ TEST_CASE_TEMPLATE("contact_kinematics: every field against the definitions in l
   std::uniform_real_distribution<double> u(-1, 1);
   const auto random3 = [&](double scale) { return Vec3<T>{T(u(rng) * scale), T(u(rng) * scale), T(u(rng) * scale)}; };
   const auto wide = [](const Vec3<T>& a) { return Vec3<L>{L(a.x), L(a.y), L(a.z)}; };
+  const auto length = [&](const Vec3<T>& a) { return std::sqrt(bondlaw::dot(wide(a), wide(a))); };
   for (int i = 0; i < 200; ++i) {
     const T R1 = T(1e-4 * (1 + 0.5 * u(rng))), R2 = T(1e-4 * (1 + 0.5 * u(rng)));
     const Vec3<T> x1 = random3(1e-3), v1 = random3(1e-2), w1 = random3(50), v2 = random3(1e-2), w2 = random3(50);
@@ -71,12 +72,10 @@ TEST_CASE_TEMPLATE("contact_kinematics: every field against the definitions in l
     // The overlap is a difference of nearly equal lengths: its error is relative to them.
     CHECK(std::abs(L(k.overlap) - overlap) <= L(8) * L(test::eps<T>) * (L(R1) + L(R2)));
     // Each term's size: the velocities and the spins times the arms.
-    const L speed = std::sqrt(bondlaw::dot(wide(v1), wide(v1))) + std::sqrt(bondlaw::dot(wide(v2), wide(v2))) +
-                    (std::sqrt(bondlaw::dot(wide(w1), wide(w1))) + std::sqrt(bondlaw::dot(wide(w2), wide(w2)))) *
-                        (L(R1) + L(R2));
+    const L spin = length(w1) + length(w2);
+    const L speed = length(v1) + length(v2) + spin * (L(R1) + L(R2));
     CHECK(close(k.contact_velocity, point1 - point2, speed));
-    CHECK(close(k.relative_angular_velocity, wide(w1) - wide(w2),
-                std::sqrt(bondlaw::dot(wide(w1), wide(w1))) + std::sqrt(bondlaw::dot(wide(w2), wide(w2)))));
+    CHECK(close(k.relative_angular_velocity, wide(w1) - wide(w2), spin));
     CHECK(close(k.frame_rotation, rotation, speed / (L(R1) + L(R2)) * L(dt)));
     CHECK(k.radius1 == R1);
     CHECK(k.radius2 == R2);
