@@ -330,6 +330,19 @@ struct LoadsView {
 
 namespace detail {
 
+// Storage sizes, overflow-checked: a corrupt or absurd count is a
+// std::length_error naming what was being sized, never a wrapped size.
+inline std::size_t checked_sum(std::size_t a, std::size_t b, const char* what) {
+  if (b > ~std::size_t(0) - a)
+    throw std::length_error(std::string("bondlaw: ") + what + ": the size overflows std::size_t");
+  return a + b;
+}
+inline std::size_t checked_product(std::size_t a, std::size_t b, const char* what) {
+  if (a != 0 && b > ~std::size_t(0) / a)
+    throw std::length_error(std::string("bondlaw: ") + what + ": the size overflows std::size_t");
+  return a * b;
+}
+
 // Cache-line aligned storage for the SoA columns.
 template <class T>
 struct LineAllocator {
@@ -389,23 +402,27 @@ class StaggeredColumns {
   void place(const std::vector<std::size_t>& sizes, int first_line) {
     constexpr std::size_t line = 64 / sizeof(T) > 0 ? 64 / sizeof(T) : 1, page = 4096 / sizeof(T),
                           small = 16 * page;
+    constexpr const char* what = "column storage";
     offset_.assign(sizes.size(), none);
     std::size_t end = 0, slot = std::size_t(first_line);
     for (std::size_t c = 0; c < sizes.size(); ++c) {
       if (sizes[c] == 0) continue;
-      const std::size_t lines = (sizes[c] + line - 1) / line;
+      const std::size_t lines = sizes[c] / line + (sizes[c] % line != 0);
       if (sizes[c] >= small) {
         const std::size_t wanted = slot++ * line % page;  // this column's place along the page
-        offset_[c] = end + (wanted + page - end % page) % page;
-        end = offset_[c] + lines * line;
+        offset_[c] = checked_sum(end, (wanted + page - end % page) % page, what);
+        end = checked_sum(offset_[c], checked_product(lines, line, what), what);
       } else {
         // An odd number of lines from one column to the next (a column of 256
         // doubles is 32 lines: packed tight, every other column would start
         // at the same page offset).
         offset_[c] = end;
-        end += (lines | 1) * line;
+        end = checked_sum(end, checked_product(lines | 1, line, what), what);
       }
     }
+    if (end > storage_.max_size())
+      throw std::length_error("bondlaw: column storage of " + std::to_string(end) + " elements of " +
+                              std::to_string(sizeof(T)) + " bytes exceeds the largest allocation");
     storage_.assign(end, T(0));
   }
 };
@@ -707,7 +724,8 @@ class ContactArrays {
     capacity_ = count;
   }
   void grow_for_one() {
-    if (size_ == capacity_) reallocate(capacity_ < 8 ? 16 : capacity_ * 2);
+    if (size_ == capacity_)
+      reallocate(capacity_ < 8 ? 16 : detail::checked_product(capacity_, 2, "ContactArrays::push_back"));
   }
   // f(column) for every allocated column, the number type's and the byte-wide ones.
   template <class Each>

@@ -16,10 +16,13 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <charconv>
 #include <cstdint>
 #include <istream>
 #include <limits>
+#include <optional>
+#include <sstream>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -161,13 +164,200 @@ void save_contacts(std::ostream& out, const ContactArrays<T, F>& contacts,
   detail::check_written(out, "the checkpoint");
 }
 
+namespace detail {
+
+// The bytes from the read position to the end of a seekable stream; none for a pipe.
+inline std::optional<std::uintmax_t> bytes_left(std::istream& in) {
+  const std::istream::pos_type here = in.tellg();
+  if (here == std::istream::pos_type(-1)) {
+    in.clear();
+    return std::nullopt;
+  }
+  in.seekg(0, std::ios::end);
+  const std::istream::pos_type end = in.tellg();
+  in.clear();
+  in.seekg(here);
+  if (end == std::istream::pos_type(-1) || end < here || !in) {
+    in.clear();
+    return std::nullopt;
+  }
+  return std::uintmax_t(end - here);
+}
+
+// What a loaded contact's numbers may be: finite (a step from a non-finite
+// state never recovers), and the bond constants not negative (stiffnesses,
+// strengths, their inverses, a radius). `where` names the line (text) or
+// the contact (binary).
+template <class T, Features F>
+void check_loaded_numbers(const ContactState<T, F>& s, const BondConstants<T, F>* b, const std::string& where) {
+  const auto check = [&](bool non_negative) {
+    return [&, non_negative](const char* name, const auto& v) {
+      using V = std::remove_cvref_t<decltype(v)>;
+      if constexpr (!std::is_enum_v<V> && !std::is_same_v<V, bool>) {
+        V copy = v;
+        for_each_number<T>(
+            [&](const T& x) {
+              if (std::isfinite(x) && !(non_negative && x < T(0))) return;
+              char buffer[64];
+              const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
+              throw std::invalid_argument("checkpoint " + where + ": field " + name + " = " +
+                                          std::string(buffer, r.ptr) + " is out of range " +
+                                          (non_negative ? "[0, inf), finite" : "(-inf, inf), finite"));
+            },
+            copy);
+      }
+    };
+  };
+  for_each_state_field(check(false), s);
+  if (b) for_each_bond_field(check(true), *b);
+}
+
+// The byte columns as loaded, before they are read as kinds and flags (a
+// flag byte 7 would read as true): each a value of its field.
+template <class T, Features F>
+void check_byte_columns(const ContactView<T, F>& v, std::size_t n) {
+  const auto check = [&](const char* name, const std::uint8_t* column, int limit) {
+    for (std::size_t i = 0; column && i < n; ++i)
+      if (column[i] > limit)
+        throw std::invalid_argument("checkpoint contact " + std::to_string(i) + ": field " + name + " = " +
+                                    std::to_string(int(column[i])) + " is out of range [0, " + std::to_string(limit) +
+                                    "]");
+  };
+  constexpr auto limit = []<class V>(std::type_identity<V>) { return std::is_same_v<V, bool> ? 1 : 2; };
+  (void)limit;
+#define BONDLAW_CHECK_BYTES(name, type, enabled, ...) \
+  if constexpr ((enabled) && Columns<type, T>::bytes) check(#name, v.states.name, limit(std::type_identity<type>{}));
+  BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_CHECK_BYTES)
+#undef BONDLAW_CHECK_BYTES
+#define BONDLAW_CHECK_BYTES(name, type, enabled, ...) \
+  if constexpr ((enabled) && F.bonds && Columns<type, T>::bytes) check(#name, v.bonds.name, limit(std::type_identity<type>{}));
+  BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_CHECK_BYTES)
+#undef BONDLAW_CHECK_BYTES
+}
+
+// The binary columns of `n` contacts, read straight into the storage once
+// the stream is known to hold exactly their bytes (so a corrupt count
+// allocates nothing); from a pipe, read in pieces up to one byte more than
+// they need first.
+template <class T, Features F>
+ContactArrays<T, F> read_binary_columns(std::istream& in, std::size_t n) {
+  std::size_t number_columns = 0, byte_columns = 0;
+  ContactArrays<T, F>(1).for_each_column_buffer([&](const T*) { ++number_columns; },
+                                                [&](const std::uint8_t*) { ++byte_columns; });
+  const std::size_t per_contact = number_columns * sizeof(T) + byte_columns;
+  if (n > std::numeric_limits<std::uintmax_t>::max() / per_contact ||
+      n > std::size_t(std::numeric_limits<std::streamsize>::max()) / per_contact)
+    malformed(2, std::to_string(n) + " contacts: more than any file can hold");
+  const std::uintmax_t needed = std::uintmax_t(n) * per_contact;
+  std::optional<std::uintmax_t> present = bytes_left(in);
+  std::string piped;
+  std::istringstream piped_in;
+  if (!present) {
+    char piece[1 << 16];
+    while (piped.size() <= needed && in.read(piece, sizeof piece), in.gcount() > 0)
+      piped.append(piece, std::size_t(in.gcount()));
+    present = piped.size();
+    piped_in.str(std::move(piped));
+  }
+  if (*present < needed)
+    throw std::invalid_argument("checkpoint: truncated binary columns: " + std::to_string(n) + " contacts need " +
+                                std::to_string(needed) + " bytes, the file holds " + std::to_string(*present));
+  if (*present > needed)
+    throw std::invalid_argument("checkpoint: bytes after the last of its " + std::to_string(n) + " contacts (" +
+                                std::to_string(*present - needed) + (*present - needed > (1u << 16) ? "+" : "") +
+                                " of them)");
+  std::istream& source = piped_in.str().empty() ? in : piped_in;
+  ContactArrays<T, F> loaded(n);
+  loaded.for_each_column_buffer(
+      [&](T* c) {
+        if (!source.read(reinterpret_cast<char*>(c), std::streamsize(n * sizeof(T))))
+          throw std::invalid_argument("checkpoint: truncated binary columns");
+      },
+      [&](std::uint8_t* c) {
+        if (!source.read(reinterpret_cast<char*>(c), std::streamsize(n)))
+          throw std::invalid_argument("checkpoint: truncated binary columns");
+      });
+  check_byte_columns<T, F>(loaded.view(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if constexpr (F.bonds) {
+      const BondConstants<T, F> b = loaded.bond(i);
+      check_loaded_numbers<T, F>(loaded.state(i), &b, "contact " + std::to_string(i));
+    } else {
+      check_loaded_numbers<T, F>(loaded.state(i), nullptr, "contact " + std::to_string(i));
+    }
+  }
+  return loaded;
+}
+
+// The text lines of `n` contacts, appended one by one (memory grows with the
+// lines present, not with the count the header claims).
+template <class T, Features F>
+ContactArrays<T, F> read_text_contacts(std::istream& in, std::size_t n) {
+  ContactArrays<T, F> loaded;
+  loaded.reserve(std::min<std::size_t>(n, 4096));
+  std::string line;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t line_number = i + 3;
+    if (!std::getline(in, line)) malformed(line_number, "missing, " + std::to_string(n) + " contacts expected");
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    const auto word = [&]() -> std::string_view {
+      while (p < end && *p == ' ') ++p;
+      const char* start = p;
+      while (p < end && *p != ' ') ++p;
+      return {start, std::size_t(p - start)};
+    };
+    if (word() != "contact") malformed(line_number, "expected 'contact'");
+    const auto number = [&](const char* name, auto& v) {
+      const std::string_view w = word();
+      const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+      if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size())
+        malformed(line_number, std::string("field ") + name + ": expected a number, got '" + std::string(w) + "'");
+    };
+    const auto small = [&](const char* name, int limit) {
+      int v = -1;
+      number(name, v);
+      if (v < 0 || v > limit)
+        malformed(line_number, std::string("field ") + name + " = " + std::to_string(v) + " is out of range [0, " +
+                                   std::to_string(limit) + "]");
+      return v;
+    };
+    const auto read_field = [&](const char* name, auto& v) {
+      using V = std::remove_cvref_t<decltype(v)>;
+      if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
+      else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
+      else for_each_number<T>([&](T& x) { number(name, x); }, v);
+    };
+    ContactState<T, F> s{};
+    for_each_state_field(read_field, s);
+    BondConstants<T, F> b{};
+    if constexpr (F.bonds) {
+      if (word() != "|") malformed(line_number, "expected '|' before the bond constants");
+      for_each_bond_field(read_field, b);
+    }
+    if (!word().empty()) malformed(line_number, "more values than the layout has");
+    check_loaded_numbers<T, F>(s, F.bonds ? &b : nullptr, "line " + std::to_string(line_number));
+    if constexpr (F.bonds) loaded.push_back(s, b);
+    else loaded.push_back(s);
+  }
+  return loaded;
+}
+
+}  // namespace detail
+
 // Replaces `contacts` by the checkpoint's. Throws std::invalid_argument on a
 // layout other than this build's (both tags in the message), a malformed or
-// truncated file, or bytes after the end.
+// truncated file, a count the file does not hold, bytes after the end, a
+// non-finite number, a negative bond constant or a byte outside its field's
+// values; `contacts` is then left as it was. Nothing is allocated beyond
+// what the file holds.
 template <class T, Features F>
 void load_contacts(std::istream& in, ContactArrays<T, F>& contacts) {
   std::string tag, header;
   if (!std::getline(in, tag)) detail::malformed(1, "empty file, expected the layout tag");
+  if (!tag.empty() && tag.back() == '\r')
+    detail::malformed(1, "the file has Windows (CRLF) line endings; checkpoints end their lines with LF only "
+                         "(convert it back, e.g. with dos2unix, or copy it in binary mode)");
   const std::string expected = layout_tag<T, F>();
   if (tag != expected)
     throw std::invalid_argument("checkpoint: the layout differs from this build's (another number type, feature set "
@@ -182,68 +372,13 @@ void load_contacts(std::istream& in, ContactArrays<T, F>& contacts) {
   if ((kind != "binary" && kind != "text") || space == std::string::npos || counted.ec != std::errc() ||
       counted.ptr != last || first == last)
     detail::malformed(2, "'" + header + "', expected 'binary N' or 'text N'");
-  ContactArrays<T, F> loaded(n);
-  if (kind == "binary") {
-    loaded.for_each_column_buffer(
-        [&](T* c) {
-          if (!in.read(reinterpret_cast<char*>(c), std::streamsize(n * sizeof(T))))
-            throw std::invalid_argument("checkpoint: truncated binary columns");
-        },
-        [&](std::uint8_t* c) {
-          if (!in.read(reinterpret_cast<char*>(c), std::streamsize(n)))
-            throw std::invalid_argument("checkpoint: truncated binary columns");
-        });
-    // The byte columns hold the bond kinds (and flags): only the kinds' valid values.
-    if constexpr (F.bonds) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (std::uint8_t(loaded.state(i).bond) > 2 || std::uint8_t(loaded.bond(i).kind) > 2)
-          throw std::invalid_argument("checkpoint: contact " + std::to_string(i) + ": bond kind out of range [0, 2]");
-    }
-  } else {
-    std::string line;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t line_number = i + 3;
-      if (!std::getline(in, line)) detail::malformed(line_number, "missing, " + std::to_string(n) + " contacts expected");
-      const char* p = line.data();
-      const char* end = line.data() + line.size();
-      const auto word = [&]() -> std::string_view {
-        while (p < end && *p == ' ') ++p;
-        const char* start = p;
-        while (p < end && *p != ' ') ++p;
-        return {start, std::size_t(p - start)};
-      };
-      if (word() != "contact") detail::malformed(line_number, "expected 'contact'");
-      const auto number = [&](const char* name, auto& v) {
-        const std::string_view w = word();
-        const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
-        if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size())
-          detail::malformed(line_number, std::string("field ") + name + ": expected a number, got '" + std::string(w) + "'");
-      };
-      const auto small = [&](const char* name, int limit) {
-        int v = -1;
-        number(name, v);
-        if (v < 0 || v > limit)
-          detail::malformed(line_number, std::string("field ") + name + " = " + std::to_string(v) + " is out of range [0, " +
-                                             std::to_string(limit) + "]");
-        return v;
-      };
-      const auto read_field = [&](const char* name, auto& v) {
-        using V = std::remove_cvref_t<decltype(v)>;
-        if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
-        else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
-        else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
-      };
-      ContactState<T, F> s{};
-      for_each_state_field(read_field, s);
-      loaded.set_state(i, s);
-      if constexpr (F.bonds) {
-        if (word() != "|") detail::malformed(line_number, "expected '|' before the bond constants");
-        BondConstants<T, F> b{};
-        for_each_bond_field(read_field, b);
-        loaded.set_bond(i, b);
-      }
-      if (!word().empty()) detail::malformed(line_number, "more values than the layout has");
-    }
+  ContactArrays<T, F> loaded;
+  try {
+    loaded = kind == "binary" ? detail::read_binary_columns<T, F>(in, n) : detail::read_text_contacts<T, F>(in, n);
+  } catch (const std::length_error& e) {  // a count no storage can hold
+    detail::malformed(2, std::to_string(n) + " contacts: " + e.what());
+  } catch (const std::bad_alloc&) {
+    detail::malformed(2, std::to_string(n) + " contacts: more than this machine's memory holds");
   }
   if (in.peek() != std::char_traits<char>::eof())
     throw std::invalid_argument("checkpoint: bytes after the last of its " + std::to_string(n) + " contacts");
