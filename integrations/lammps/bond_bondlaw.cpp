@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -277,6 +278,7 @@ void BondBondlaw::allocate() {
 void BondBondlaw::settings(int narg, char **arg) {
   const std::string where = "bond_style bondlaw";
   if (narg % 2 != 0) fail_all(error, where + ": keywords come in pairs 'keyword value'");
+  double flush = double(flush_every_);
   for (int i = 0; i < narg; i += 2) {
     const std::string key = arg[i];
     const char *value = arg[i + 1];
@@ -288,15 +290,36 @@ void BondBondlaw::settings(int narg, char **arg) {
     else if (key == "crushed_fn") crushed_fn_ = number(error, where, key, value);
     else if (key == "geometry") geometry_file_ = value;
     else if (key == "events") events_file_ = value;
-    else if (key == "flush") flush_every_ = long(integer(error, where, key, value, 1, 1000000000));
+    else if (key == "flush") flush = double(integer(error, where, key, value, LLONG_MIN, LLONG_MAX));
     else fail_all(error, where + ": unknown keyword '" + key + "'");
   }
+  check_settings(where, flush);  // now, where the user typed them
+}
+
+// The deck's settings and a restart file's alike (its flush is a double there).
+void BondBondlaw::check_settings(const std::string &where, double flush) {
+  if (!(flush >= 1 && flush <= 1e9 && flush == std::floor(flush)))
+    fail_all(error, where + ": flush = " + shortest(flush) +
+                        " is out of range; valid range: [1, 1000000000], an integer");
+  flush_every_ = long(flush);
   try {
-    (void)bondlaw::ParticleParameters<double>(particle_);  // validate now, where the user typed it
+    (void)bondlaw::ParticleParameters<double>(particle_);
     (void)bondlaw::PostFailureParameters<double>({.crushed_fn = crushed_fn_});
   } catch (const std::invalid_argument &e) {
     fail_all(error, where + ": " + e.what());
   }
+}
+
+// A bond type's coefficients from the deck or a restart file.
+void BondBondlaw::check_coefficients(const std::string &where, const TypeCoefficients &c) const {
+  if (c.post_failure) return;
+  try {
+    (void)c.material();
+  } catch (const std::invalid_argument &e) {
+    fail_all(error, where + ": " + e.what());
+  }
+  if (!(c.beta_b > 0 && c.beta_b <= 1))
+    fail_all(error, where + ": beta_b = " + shortest(c.beta_b) + " is invalid; valid range: (0, 1]");
 }
 
 void BondBondlaw::coeff(int narg, char **arg) {
@@ -314,13 +337,7 @@ void BondBondlaw::coeff(int narg, char **arg) {
     c.compressive_strength = number(error, where, "sigma_c", arg[3]);
     c.tensile_strength = number(error, where, "sigma_t", arg[4]);
     c.beta_b = number(error, where, "beta_b", arg[5]);
-    try {
-      (void)c.material();  // validate now, where the user typed it
-    } catch (const std::invalid_argument &e) {
-      fail_all(error, where + ": " + e.what());
-    }
-    if (!(c.beta_b > 0 && c.beta_b <= 1))
-      fail_all(error, where + ": beta_b = " + std::string(arg[5]) + " is invalid; valid range: (0, 1]");
+    check_coefficients(where, c);  // now, where the user typed them
   } else {
     fail_all(error, where + ": expected 'T Eb nu_b sigma_c sigma_t beta_b' or 'T post_failure'");
   }
@@ -1103,7 +1120,11 @@ void BondBondlaw::read_restart(FILE *fp) {
   MPI_Bcast(rows.data(), int(rows.size()), MPI_DOUBLE, 0, world);
   for (int t = 1; t <= atom->nbondtypes; ++t) {
     const double *row = &rows[std::size_t(t - 1) * 6];
+    const std::string where = "bond_coeff bondlaw: restart file, bond type " + std::to_string(t);
+    if (row[5] != 0.0 && row[5] != 1.0)
+      fail_all(error, where + ": post_failure = " + shortest(row[5]) + " is invalid; valid: 0 or 1");
     coefficients_[std::size_t(t)] = {row[0], row[1], row[2], row[3], row[4], row[5] != 0.0};
+    check_coefficients(where, coefficients_[std::size_t(t)]);
     setflag[t] = 1;
   }
 }
@@ -1155,7 +1176,7 @@ void BondBondlaw::read_restart_settings(FILE *fp) {
   MPI_Bcast(row, restart_settings, MPI_DOUBLE, 0, world);
   particle_ = {row[0], row[1], row[2], row[3], row[4]};
   crushed_fn_ = row[5];
-  flush_every_ = long(row[6]);
+  check_settings("bond_style bondlaw: restart file", row[6]);  // as the deck's: an edited file stops here
   for (std::string *name : {&geometry_file_, &events_file_}) {
     int length = 0;
     if (comm->me == 0 && (std::fread(&length, sizeof length, 1, fp) != 1 || length < 0 || length > 1 << 20))

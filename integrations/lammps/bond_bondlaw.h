@@ -125,6 +125,10 @@ class BondBondlaw : public Bond {
   static constexpr double time_step_fraction = 0.4;
 
   void allocate();
+  // The settings (flush_every_ set from `flush`) and a type's coefficients,
+  // from the deck or a restart file: stop with an error naming the parameter.
+  void check_settings(const std::string &where, double flush);
+  void check_coefficients(const std::string &where, const TypeCoefficients &c) const;
   Record formed_record(int type, double radius1, double radius2, double Db, double Hb, double overlap,
                        const std::function<std::string()> &name);
   void build_laws();

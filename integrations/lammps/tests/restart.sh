@@ -14,8 +14,10 @@
 # every event once (steps, atoms, modes; fn ... ft2 within 1e-6), the stress
 # within 1e-6 and every intact bond's state at step 4000 within 1e-6 (forces
 # are summed in another order on 2 ranks; measured ~1e-8). A restart file of
-# another record layout is refused. write_data refuses the bonds' state and
-# names the way out; write_data nofix writes the file.
+# another record layout is refused; one whose settings or bond_coeff row were
+# edited (flush 0, -5, 2.5; friction NaN; crushed_fn 2; beta_b NaN; Eb -1)
+# stops with the deck's error naming the setting. write_data refuses the
+# bonds' state and names the way out; write_data nofix writes the file.
 #   restart.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -uo pipefail
 lmp_bondlaw=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
@@ -61,6 +63,48 @@ lmp other_layout 1 "$deck" "${exact[@]}" -var steps 10 -var continue_from 2000 -
   { echo "FAIL: a restart file of another layout was read"; failures=$((failures + 1)); }
 check expect_error other_layout "bond records have another layout"
 check grep -q "file:  bondlaw-contacts 1; scalar dooble" other_layout/log.lammps other_layout/screen.txt
+
+# A restart file whose bond style settings or bond_coeff row were edited: the
+# values pass the deck's checks, or the run stops with a LAMMPS error naming
+# the setting (not a signal: status 1-127). The section after its mark
+# 'bondlaw3': the layout tag (int length, characters), 7 doubles (youngs,
+# stiffness_ratio, friction, contact_size, crushing, crushed_fn, flush), the
+# geometry and events file names (int length, characters each), then per bond
+# type 6 doubles (Eb nu_b sigma_c sigma_t beta_b post_failure).
+edit_restart() {  # IN OUT settings|type1 INDEX VALUE
+  perl -e '
+    my ($in, $out, $row, $index, $value) = @ARGV;
+    open(my $f, "<:raw", $in) or die "$in: $!"; local $/; my $d = <$f>; close $f;
+    my $at = index($d, "bondlaw3"); die "$in: no bondlaw section\n" if $at < 0;
+    my $p = $at + 12 + unpack("l", substr($d, $at + 8, 4));
+    if ($row eq "type1") { $p += 56; for (1 .. 2) { $p += 4 + unpack("l", substr($d, $p, 4)) } }
+    substr($d, $p + 8 * $index, 8) = pack("d", $value eq "nan" ? unpack("d", pack("Q", 0x7ff8000000000000)) : $value);
+    open(my $o, ">:raw", $out) or die "$out: $!"; print $o $d; close $o or die "$out: $!";' "$@"
+}
+edited() {  # NAME PATTERN settings|type1 INDEX VALUE: two_to_one's restart file so edited, continued on 1 rank
+  local name=$1 pattern=$2 status
+  shift 2
+  mkdir -p "$name" && edit_restart two_to_one/restart.2000 "$name/restart.2000" "$@" || return 1
+  lmp "$name" 1 "$deck" "${exact[@]}" -var steps 10 -var continue_from 2000 -var restart_dir "$name"
+  status=$?
+  echo "$name: status $status"
+  [ "$status" -gt 0 ] && [ "$status" -lt 128 ] && expect_error "$name" "$pattern"
+}
+# The editor finds the fields: each written back with its own value (flush 7, beta_b 0.29) leaves the file as it was.
+mkdir -p unedited && check edit_restart two_to_one/restart.2000 unedited/restart.2000 settings 6 7
+check cmp unedited/restart.2000 two_to_one/restart.2000
+check edit_restart two_to_one/restart.2000 unedited/restart.2000 type1 4 0.29
+check cmp unedited/restart.2000 two_to_one/restart.2000
+restart_settings="bond_style bondlaw: restart file"
+check edited flush_zero "$restart_settings: flush = 0 is out of range; valid range: \[1, 1000000000\]" settings 6 0
+check edited flush_negative "$restart_settings: flush = -5 is out of range" settings 6 -5
+check edited flush_fraction "$restart_settings: flush = 2.5 is out of range; valid range: \[1, 1000000000\], an integer" \
+  settings 6 2.5
+check edited friction_nan "$restart_settings: bondlaw: parameter particle.friction \(mu\) = nan is invalid" settings 2 nan
+check edited crushed_fn "$restart_settings: bondlaw: parameter post_failure.crushed_fn = 2 is invalid" settings 5 2
+check edited beta_b_nan "bond_coeff bondlaw: restart file, bond type 1: beta_b = nan is invalid; valid range: \(0, 1\]" type1 4 nan
+check edited eb_negative "bond_coeff bondlaw: restart file, bond type 1: bondlaw: parameter bond.youngs_modulus \(Eb\) = -1 is invalid" \
+  type1 0 -1
 
 # The bond style issued again, naming the events file of the longer run.
 mkdir -p reissued && cp reference_1/events.txt reissued/events.txt
