@@ -373,32 +373,61 @@ P* column_pointer(const py::object& owner, const std::string& where, std::size_t
     return static_cast<P*>(a.mutable_data());
 }
 
-// Binds one field's column pointer(s) to the array `group.<name>`.
-template <class T, class Pointer>
-void bind_field(Pointer& pointer, const py::object& group, const char* group_name, const char* name, std::size_t count) {
+// The arrays a batched call has bound. step_batch holds them until it has the
+// GIL back: another thread may drop them while it steps them without it.
+using Held = std::vector<py::object>;
+
+// A byte column holds an enumeration or a flag: any other byte is refused
+// before the step reads it (one pass over the column; the GIL held).
+template <class V>
+void check_bytes(const std::uint8_t* p, std::size_t count, const std::string& where) {
+  static_assert(std::is_same_v<V, bool> || std::is_same_v<V, BondKind>,
+                "a new enumeration column: give its valid bytes here");
+  constexpr std::uint8_t limit = std::is_same_v<V, bool> ? 1 : std::uint8_t(BondKind::serial);
+  std::uint8_t largest = 0;
+  for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, p[i]);  // no early exit: it vectorizes
+  if (largest <= limit) return;
+  const std::uint8_t* bad = std::find_if(p, p + count, [](std::uint8_t b) { return b > limit; });
+  std::string meaning = "a flag must be 0 or 1";
+  if constexpr (std::is_same_v<V, BondKind>) {
+    meaning = "not a BondKind (";
+    for (int b = 0; b <= limit; ++b)
+      meaning += (b ? ", " : "") + std::to_string(b) + " " + bondlaw::to_string(BondKind(b));
+    meaning += ")";
+  }
+  throw py::value_error(where + "[" + std::to_string(bad - p) + "] = " + std::to_string(*bad) + ": " + meaning);
+}
+
+// Binds one field's column pointer(s) to the array `group.<name>` (V: the
+// field's value type) and holds the array in `held`.
+template <class V, class Pointer>
+void bind_field(Pointer& pointer, const py::object& group, const char* group_name, const char* name, std::size_t count,
+                Held& held) {
   const std::string where = std::string(group_name) + "." + name;
   const py::object column = group.attr(name);
   if constexpr (std::is_pointer_v<Pointer>) {
     pointer = column_pointer<std::remove_pointer_t<Pointer>>(column, where, count, 0);
+    if constexpr (std::is_enum_v<V> || std::is_same_v<V, bool>) check_bytes<V>(pointer, count, where);
   } else {  // std::array of pointers: one row each
     using Element = std::remove_pointer_t<typename Pointer::value_type>;
     Element* base = column_pointer<Element>(column, where, count, py::ssize_t(pointer.size()));
     for (std::size_t r = 0; r < pointer.size(); ++r) pointer[r] = base + r * count;
   }
+  held.push_back(column);
 }
 
 template <class T>
-bondlaw::ContactView<T, features> contact_view(const py::object& contacts, std::size_t count) {
+bondlaw::ContactView<T, features> contact_view(const py::object& contacts, std::size_t count, Held& held) {
   bondlaw::ContactView<T, features> v;
   v.size = count;
   const py::object state = contacts.attr("state"), bond = contacts.attr("bond");
   constexpr bondlaw::Features F = features;
 #define BONDLAW_PY_BIND(name, type, enabled, part, change) \
-  if constexpr (enabled) bind_field<T>(v.states.name, state, "contacts.state", #name, count);
+  if constexpr (enabled) bind_field<type>(v.states.name, state, "contacts.state", #name, count, held);
   BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_PY_BIND)
 #undef BONDLAW_PY_BIND
 #define BONDLAW_PY_BIND(name, type, enabled, initial) \
-  if constexpr (enabled) bind_field<T>(v.bonds.name, bond, "contacts.bond", #name, count);
+  if constexpr (enabled) bind_field<type>(v.bonds.name, bond, "contacts.bond", #name, count, held);
   BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_PY_BIND)
 #undef BONDLAW_PY_BIND
   (void)F;
@@ -406,9 +435,9 @@ bondlaw::ContactView<T, features> contact_view(const py::object& contacts, std::
 }
 
 template <class T>
-bondlaw::KinematicsView<T> kinematics_view(const py::object& kinematics, std::size_t count) {
+bondlaw::KinematicsView<T> kinematics_view(const py::object& kinematics, std::size_t count, Held& held) {
   bondlaw::KinematicsView<T> v;
-#define BONDLAW_PY_BIND(name, type, kept) bind_field<T>(v.name, kinematics, "kinematics", #name, count);
+#define BONDLAW_PY_BIND(name, type, kept) bind_field<type>(v.name, kinematics, "kinematics", #name, count, held);
   BONDLAW_KINEMATICS_FIELDS(BONDLAW_PY_BIND)
 #undef BONDLAW_PY_BIND
   v.size = count;
@@ -420,10 +449,10 @@ bondlaw::KinematicsView<T> kinematics_view(const py::object& kinematics, std::si
 }
 
 template <class T>
-bondlaw::LoadsView<T> loads_view(const py::object& loads, std::size_t count) {
+bondlaw::LoadsView<T> loads_view(const py::object& loads, std::size_t count, Held& held) {
   bondlaw::LoadsView<T> v;
   v.size = count;
-#define BONDLAW_PY_BIND(name, type, kept) bind_field<T>(v.name, loads, "loads", #name, count);
+#define BONDLAW_PY_BIND(name, type, kept) bind_field<type>(v.name, loads, "loads", #name, count, held);
   BONDLAW_LOADS_FIELDS(BONDLAW_PY_BIND)
 #undef BONDLAW_PY_BIND
   return v;
@@ -478,10 +507,13 @@ py::array step_batch(const bondlaw::ContactLaw<T, features>& law, const py::obje
     throw py::value_error("step_batch: contacts, kinematics and loads must hold as many contacts (" +
                           std::to_string(count) + ", " + std::to_string(kinematics.attr("size").cast<std::size_t>()) +
                           ", " + std::to_string(loads.attr("size").cast<std::size_t>()) + ")");
-  const auto c = contact_view<T>(contacts, count);
-  const auto k = kinematics_view<T>(kinematics, count);
-  const auto l = loads_view<T>(loads, count);
-  std::uint8_t* flags = column_pointer<std::uint8_t>(contacts.attr("flags"), "contacts.flags", count, 0);
+  Held held;  // destroyed last, with the GIL held
+  held.reserve(64);
+  const auto c = contact_view<T>(contacts, count, held);
+  const auto k = kinematics_view<T>(kinematics, count, held);
+  const auto l = loads_view<T>(loads, count, held);
+  held.push_back(contacts.attr("flags"));
+  std::uint8_t* flags = column_pointer<std::uint8_t>(held.back(), "contacts.flags", count, 0);
   std::vector<EventRecord> events;
   {
     py::gil_scoped_release release;

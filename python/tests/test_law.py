@@ -2,6 +2,10 @@
 the same numbers as the scalar step, contact by contact, bit for bit; the
 columns the caller holds are the ones stepped (no copies)."""
 
+import re
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -165,3 +169,98 @@ def test_breakage_events_as_a_structured_array():
     assert all(events["mode"] == int(bondlaw.FailureMode.tension))
     assert (events["released_energy"] > 0).all()
     assert list(contacts.state.bond) == [1, 0, 1, 0]
+
+
+# A second thread drops every column while step_batch runs without the GIL:
+# the call must hold the arrays (they are large enough that numpy returns
+# them to the system, so a pass over freed ones is a segfault). In a child
+# interpreter, so that a crash is a failed test and a fresh allocator.
+DROPPED_DURING_THE_CALL = r"""
+import gc, threading, time
+import numpy as np
+import bondlaw
+
+R, n = 1e-4, 1_000_000
+law = bondlaw.ContactLaw()
+
+
+def batch():
+    contacts = bondlaw.Contacts(n)
+    bond = law.make_bond(R, R, 0.29 * 2 * R, 0.0)
+    contacts.set(slice(None), law.form_bond(bondlaw.State(), bond, 0.0), bond)
+    k = bondlaw.KinematicsColumns(n, dt=1e-8)
+    k.normal[2] = 1
+    k.radius1[:] = k.radius2[:] = R
+    k.overlap[1::100] = -1e-6  # every 100th contact pulled apart: its bond breaks
+    return contacts, k, bondlaw.LoadColumns(n), bond
+
+
+def attempt(delay):
+    contacts, k, loads, bond = batch()
+    times = {}
+
+    def drop():
+        time.sleep(delay)
+        times["drop"] = time.perf_counter()
+        contacts.state.__dict__.clear()
+        contacts.bond.__dict__.clear()
+        contacts.flags = None
+        for group in (k, loads):
+            for name in [name for name in group.__dict__ if name not in ("size", "dt")]:
+                setattr(group, name, None)
+        gc.collect()
+        times["dropped"] = time.perf_counter()
+
+    dropper = threading.Thread(target=drop)
+    dropper.start()
+    times["start"] = time.perf_counter()
+    try:
+        events = law.step_batch(contacts, k, loads)
+    except (AttributeError, TypeError):  # dropped before the call bound them
+        events = None
+    times["end"] = time.perf_counter()
+    dropper.join()
+    return events, times, bond
+
+
+for delay in (0.005, 0.02, 0.05):  # longer if the first was too soon (the call had not bound them)
+    events, t, bond = attempt(delay)
+    if events is not None and t["start"] < t["drop"] and t["dropped"] < t["end"]:
+        break
+else:
+    raise SystemExit("the columns were never dropped during a call")
+assert np.array_equal(events["index"], np.arange(1, n, 100))
+assert (events["mode"] == int(bondlaw.FailureMode.tension)).all()
+assert np.allclose(-events["normal_force"], bond.normal_stiffness * 1e-6, rtol=1e-9)
+assert np.allclose(events["released_energy"], 0.5 * bond.normal_stiffness * 1e-12, rtol=1e-9)
+print(f"dropped {1e3 * (t['drop'] - t['start']):.1f} ms into a {1e3 * (t['end'] - t['start']):.1f} ms call; "
+      f"{len(events)} events as expected")
+"""
+
+
+def test_step_batch_holds_its_columns_while_another_thread_drops_them():
+    child = subprocess.run([sys.executable, "-c", DROPPED_DURING_THE_CALL], capture_output=True, text=True,
+                           timeout=300)
+    print(child.stdout, child.stderr)
+    assert child.returncode == 0, f"the interpreter died (exit status {child.returncode}): {child.stderr[-2000:]}"
+    assert "events as expected" in child.stdout
+
+
+def test_bytes_outside_their_range_are_refused_naming_column_and_row():
+    law = bondlaw.ContactLaw()
+    contacts, k, loads = bonded_batch(law, 20)
+    k.contact_velocity[0] = 1e-3
+    before = contacts.state.bond_shear_force.copy()
+    bad = [(contacts.state.bond, 17, 200, "contacts.state.bond[17] = 200: not a BondKind (0 none, 1 parallel, 2 serial)"),
+           (contacts.bond.kind, 3, 3, "contacts.bond.kind[3] = 3: not a BondKind (0 none, 1 parallel, 2 serial)"),
+           (contacts.bond.breakable, 5, 2, "contacts.bond.breakable[5] = 2: a flag must be 0 or 1")]
+    for column, row, value, message in bad:
+        good = column[row]
+        column[row] = value
+        with pytest.raises(ValueError, match=re.escape(message)):
+            law.step_batch(contacts, k, loads)
+        column[row] = good
+    # Refused before anything was stepped.
+    assert np.array_equal(contacts.state.bond_shear_force, before) and not loads.force.any()
+    law.step_batch(contacts, k, loads)
+    assert contacts.state.bond_shear_force[0].all()
