@@ -62,6 +62,56 @@ def test_calibrate_an_analytic_measure_and_its_errors():
     assert not short.converged and len(short.runs) == 4
 
 
+def test_calibrate_refuses_bad_arguments_before_any_run():
+    calls = []
+
+    def measure(x):
+        calls.append(x)
+        return x
+    nan, inf = float("nan"), float("inf")
+    for bad, message in [({"target": nan}, r"target = nan; valid range: finite and nonzero"),
+                         ({"target": -inf}, r"target = -inf; valid range"),
+                         ({"target": 0.0}, r"target = 0.0; valid range: finite and nonzero"),
+                         ({"low": nan}, r"low = nan; valid range: finite"),
+                         ({"high": inf}, r"high = inf; valid range: finite"),
+                         ({"low": 10.0}, r"low = 10.0, high = 10.0: need low < high"),
+                         ({"low": 0.0}, r"low = 0.0: the log scale needs low > 0"),
+                         ({"low": -1.0, "log_scale": True}, r"low = -1.0: the log scale needs low > 0"),
+                         ({"tolerance": nan}, r"tolerance = nan; valid range: \(0, inf\)"),
+                         ({"tolerance": 0}, r"tolerance = 0; valid range: \(0, inf\)"),
+                         ({"tolerance": inf}, r"tolerance = inf; valid range: \(0, inf\)"),
+                         ({"budget": 2}, r"budget = 2 runs; valid range: an integer in \[3, inf\)"),
+                         ({"budget": 3.5}, r"budget = 3.5 runs; valid range: an integer in \[3, inf\)"),
+                         ({"budget": float("inf")}, r"budget = inf runs; valid range")]:
+        arguments = {"target": 2.0, "low": 1.0, "high": 10.0} | bad
+        with pytest.raises(ValueError, match="calibrate: " + message):
+            bondlaw.calibrate(measure, **arguments)
+    assert calls == []  # none of them ran the measure
+    with pytest.raises(TypeError, match="calibrate: target = '2' is not a number"):
+        bondlaw.calibrate(measure, "2", 1.0, 10.0)
+    # Below zero without the log scale is fine.
+    assert bondlaw.calibrate(measure, -2.0, -10.0, 10.0, log_scale=False).converged
+
+
+def test_calibrate_attaches_the_runs_so_far_to_an_exception():
+    done = []
+
+    def measure(x):
+        if len(done) == 4:
+            raise RuntimeError("the solver diverged")
+        done.append((x, 3 * x ** 0.8))
+        return 3 * x ** 0.8
+    with pytest.raises(RuntimeError, match="the solver diverged") as caught:
+        bondlaw.calibrate(measure, 30.0, 1.0, 1000.0, tolerance=1e-9, budget=20)
+    assert caught.value.runs == done and len(done) == 4  # runs 1-4 kept, as the result's runs are
+    with pytest.raises(ValueError, match="not between the ends") as caught:
+        bondlaw.calibrate(lambda x: x, 1e6, 1.0, 10.0)
+    assert caught.value.runs == [(1.0, 1.0), (10.0, 10.0)]
+    with pytest.raises(ValueError, match="the measure gave nan at 10") as caught:
+        bondlaw.calibrate(lambda x: x if x < 5 else float("nan"), 3.0, 1.0, 10.0)
+    assert caught.value.runs == [(1.0, 1.0)]
+
+
 def test_calibrate_sigma_t_to_a_bonded_pairs_tensile_strength():
     # The strength a pulled pair shows is Rnt = chi_t sigma_t pi Db^2/4: found from the runs, not from the formula.
     R, Db = 1e-4, 0.29 * 2e-4
