@@ -15,6 +15,8 @@ Units are SI; normal forces are positive in compression. See docs/python.md.
     print(law.step(state, bond, k).loads.force)                 # [0 0 -3.0e-06] N
 """
 
+import inspect as _inspect
+
 import numpy as _np
 
 from . import _core
@@ -28,10 +30,7 @@ from ._core import (  # noqa: F401  (the public names)
     PostFailureParameters,
     ShrinkingMoments,
     SlipMeasure,
-    beta0_for_content,
     bond_size_samples,
-    cement_pairs,
-    pair_standard_normal,
 )
 
 FORMULAS = [name for name in dir(_core.f64) if not name.startswith("_")]
@@ -54,6 +53,86 @@ def _formula(name):
 for _name in FORMULAS:
     globals()[_name] = _formula(_name)
 del _name
+
+_EXACT_FLOAT_INTEGERS = 2.0 ** 53  # a float above this may already be a rounded id
+
+
+def _ids(function, name, value, what="ids"):
+    """`value` as uint64 ids: integers >= 0, or integer-valued floats up to
+    2^53; anything else a ValueError naming the first bad element (the C++
+    side would truncate 1.7 to 1 and wrap -1 to 2^64 - 1)."""
+    a = _np.asarray(value)
+    if a.dtype.kind == "u":
+        return a.astype(_np.uint64, copy=False)
+    if a.dtype.kind == "i":
+        bad = a < 0
+    elif a.dtype.kind == "f":
+        with _np.errstate(invalid="ignore"):
+            bad = ~((a >= 0) & (a <= _EXACT_FLOAT_INTEGERS) & (a == _np.floor(a)))  # NaN is bad too
+    else:
+        raise ValueError(f"{function}: {name} has dtype {a.dtype}: {what} must be non-negative integers")
+    if bad.any():
+        where = _np.unravel_index(int(_np.argmax(bad)), a.shape)
+        index = "[" + ", ".join(str(int(k)) for k in where) + "]" if a.ndim else ""
+        x = a[where]
+        note = (" (a float id at most 2^53, where floats stop being exact integers)"
+                if a.dtype.kind == "f" and x > _EXACT_FLOAT_INTEGERS else "")
+        raise ValueError(f"{function}: {name}{index} = {x}: {what} must be non-negative integers{note}")
+    return a.astype(_np.uint64)
+
+
+def _pairs(function, sphere1, sphere2, radius1, radius2, gap):
+    """The candidate pairs' five arrays, checked: 1-D, one value per pair, ids as _ids."""
+    arrays = {}
+    for name, value in (("sphere1", sphere1), ("sphere2", sphere2), ("radius1", radius1), ("radius2", radius2),
+                        ("gap", gap)):
+        a = _np.asarray(value)
+        if a.ndim != 1:
+            raise ValueError(f"{function}: {name} has shape {a.shape}: one value per pair, a 1-D array")
+        if arrays and len(a) != len(arrays["sphere1"]):
+            raise ValueError(f"{function}: {name} has {len(a)} values, sphere1 {len(arrays['sphere1'])}: "
+                             "one value per pair")
+        arrays[name] = _ids(function, name, a) if name.startswith("sphere") else a
+    return list(arrays.values())
+
+
+_PAIRS_RULES = """
+
+sphere1, sphere2: the pairs' sphere ids, non-negative integers (integer-valued
+floats up to 2^53 are taken as ids; 1.7, -1, NaN are refused); all five
+arrays 1-D with one value per pair. A bad argument raises ValueError naming
+it (and the element). The C++ function:
+"""
+
+
+def cement_pairs(sphere1, sphere2, radius1, radius2, gap, **parameters):
+    """Section 3 (cementation.hpp): which candidate pairs get a bond, and its
+    beta_b, Db, Hb, volume (a dict of arrays, one value per pair). Keywords:
+    beta_0, w, m0, defects, seed (defaults below)."""
+    return _core.cement_pairs(*_pairs("cement_pairs", sphere1, sphere2, radius1, radius2, gap), **parameters)
+
+
+def beta0_for_content(content, sphere1, sphere2, radius1, radius2, gap, solids_volume, **parameters):
+    """beta_0 giving the bond content Vb/Vs (a fraction) over these candidate
+    pairs, by bisection (bond_size_for_content). Keywords: w, m0, defects,
+    seed (defaults below)."""
+    return _core.beta0_for_content(content, *_pairs("beta0_for_content", sphere1, sphere2, radius1, radius2, gap),
+                                   solids_volume, **parameters)
+
+
+def pair_standard_normal(seed, sphere1, sphere2):
+    """A pair's truncated standard-normal draw (cementation.hpp), broadcast
+    over arrays. seed, sphere1, sphere2: non-negative integers (integer-valued
+    floats up to 2^53 too; 1.7, -1, NaN raise ValueError naming the argument
+    and element)."""
+    return _core.pair_standard_normal(_ids("pair_standard_normal", "seed", seed, "seeds"),
+                                      _ids("pair_standard_normal", "sphere1", sphere1),
+                                      _ids("pair_standard_normal", "sphere2", sphere2))
+
+
+for _wrapper in (cement_pairs, beta0_for_content):
+    _wrapper.__doc__ = _inspect.cleandoc(_wrapper.__doc__) + _PAIRS_RULES + getattr(_core, _wrapper.__name__).__doc__
+del _wrapper
 
 from .calibration import Calibration, calibrate  # noqa: F401
 from . import examples  # noqa: F401

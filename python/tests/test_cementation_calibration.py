@@ -36,6 +36,46 @@ def test_cement_pairs_rules_and_order_independence():
         bondlaw.cement_pairs(i, j, r1, r2, gap, defects=1.5)
 
 
+def test_cementation_refuses_ids_that_are_not_non_negative_integers_and_mismatched_shapes():
+    i, j, r1, r2, gap = candidate_pairs(8)
+    solids = float(np.sum(bondlaw.sphere_volume(np.full(300, 1e-4))))
+
+    def with_value(a, index, value, dtype):
+        a = a.astype(dtype)
+        a[index] = value
+        return a
+    bad = [({"sphere1": with_value(i, 3, 1.7, float)}, r"sphere1\[3\] = 1.7: ids must be non-negative integers"),
+           ({"sphere1": with_value(i, 0, np.nan, float)}, r"sphere1\[0\] = nan: ids must be non-negative integers"),
+           ({"sphere2": with_value(j, 2, -1, np.int64)}, r"sphere2\[2\] = -1: ids must be non-negative integers"),
+           ({"sphere2": with_value(j, 5, 2.0 ** 60, float)}, r"sphere2\[5\] = 1.15.*e\+18: ids must be non-negative "
+                                                              r"integers \(a float id at most 2\^53"),
+           ({"sphere1": i > 500}, r"sphere1 has dtype bool: ids must be non-negative integers"),
+           ({"sphere1": i.reshape(2, 4)}, r"sphere1 has shape \(2, 4\): one value per pair, a 1-D array"),
+           ({"radius1": np.stack([r1, r1])}, r"radius1 has shape \(2, 8\): one value per pair"),
+           ({"gap": 0.0}, r"gap has shape \(\): one value per pair"),
+           ({"sphere2": j[:7]}, r"sphere2 has 7 values, sphere1 8: one value per pair"),
+           ({"gap": gap[:5]}, r"gap has 5 values, sphere1 8: one value per pair")]
+    for change, message in bad:
+        pairs = {"sphere1": i, "sphere2": j, "radius1": r1, "radius2": r2, "gap": gap} | change
+        with pytest.raises(ValueError, match="cement_pairs: " + message):
+            bondlaw.cement_pairs(**pairs)
+        with pytest.raises(ValueError, match="beta0_for_content: " + message):
+            bondlaw.beta0_for_content(0.01, **pairs, solids_volume=solids)
+    # Integer-valued floats are ids (exact up to 2^53): the same draws as the integers.
+    as_floats = bondlaw.cement_pairs(i.astype(float), j.astype(float), r1, r2, gap, seed=4)
+    assert np.array_equal(as_floats["beta_b"], bondlaw.cement_pairs(i, j, r1, r2, gap, seed=4)["beta_b"])
+    assert np.array_equal(bondlaw.cement_pairs(list(i.astype(int)), j.astype(np.int32), r1, r2, gap)["Db"],
+                          bondlaw.cement_pairs(i, j, r1, r2, gap)["Db"])
+    # pair_standard_normal broadcasts its ids and seed: each is checked the same way.
+    with pytest.raises(ValueError, match=r"pair_standard_normal: sphere1 = 1.7: ids must be non-negative integers"):
+        bondlaw.pair_standard_normal(1, 1.7, 9)
+    with pytest.raises(ValueError, match=r"pair_standard_normal: sphere2\[1, 0\] = -3: ids must be non-negative"):
+        bondlaw.pair_standard_normal(1, 7, np.array([[2], [-3]]))
+    with pytest.raises(ValueError, match=r"pair_standard_normal: seed = -1: seeds must be non-negative integers"):
+        bondlaw.pair_standard_normal(-1, 7, 9)
+    assert bondlaw.pair_standard_normal(1.0, 7.0, 9) == bondlaw.pair_standard_normal(1, 7, 9)
+
+
 def test_beta0_for_content_reaches_the_content():
     i, j, r1, r2, gap = candidate_pairs()
     solids = float(np.sum(bondlaw.sphere_volume(np.full(300, 1e-4))))
