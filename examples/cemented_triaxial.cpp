@@ -7,12 +7,13 @@
 //
 // cemented_triaxial [--spheres N] [--contents 0,1,3] [--confining P1,P2,...] ... (--help lists them all)
 //
-// Writes DIR/triaxial_<content>.csv (unconfined_<content>.csv; with several confining stresses
-// triaxial_<content>_<P>kPa.csv) (axial strain, q, volumetric strain,
+// Writes DIR/triaxial_<content>pct.csv (unconfined_<content>pct.csv; with several confining stresses
+// triaxial_<content>pct_<P>kPa.csv; <content> as given: 1, 1.04) (axial strain, q, volumetric strain,
 // broken bond fraction, the energy budget of the shear stage) and
-// DIR/breakage_<content>.csv (mode, fn, fs2, fr2, ft2, strain, released
+// DIR/breakage_<content>pct.csv (mode, fn, fs2, fr2, ft2, strain, released
 // energy) and prints the peak deviator stress and the energy balance of each
-// content.
+// content. Each file is written as NAME.partial and renamed when complete;
+// DIR/summary.csv, written last, marks the whole run complete.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -64,9 +65,10 @@ bool parse(int argc, char** argv, Options& o) {
   cli::OptionParser p("cemented_triaxial",
                       "Section 4 of the paper at laptop scale: a packing in six frictionless walls, cemented at each "
                       "bond content,\ncompressed to the confining stress and sheared in drained triaxial "
-                      "compression (or unconfined compression). Writes DIR/triaxial_<content>.csv\n"
-                      "(unconfined_<content>.csv) and DIR/breakage_<content>.csv, prints the "
-                      "peak deviator stress of each content.");
+                      "compression (or unconfined compression). Writes DIR/triaxial_<content>pct.csv\n"
+                      "(unconfined_<content>pct.csv) and DIR/breakage_<content>pct.csv, each as NAME.partial until "
+                      "complete, and DIR/summary.csv last;\nprints the peak deviator stress of each content. "
+                      "SIGINT/SIGTERM stop it cleanly (status 130/143).");
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
       .real_list("--confining", o.confining, "Pa",
@@ -125,11 +127,15 @@ bool parse(int argc, char** argv, Options& o) {
   if (!p.parse(argc, argv)) return false;
   if (o.void_ratio > 0 && o.packing_friction)
     throw cli::UsageError("--void-ratio and --packing-friction both choose the packing friction: give one");
-  for (std::size_t i = 0; i < o.confining.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (o.confining[i] == o.confining[j])
-        throw cli::UsageError("--confining: " + cli::format_number(o.confining[i]) +
-                              " Pa is given twice (each pressure once: its files are named by it)");
+  const auto once_each = [](const std::vector<double>& list, const char* option, const char* unit) {
+    for (std::size_t i = 0; i < list.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (list[i] == list[j])
+          throw cli::UsageError(std::string(option) + ": " + cli::format_number(list[i]) + " " + unit +
+                                " is given twice (each once: its files are named by it)");
+  };
+  once_each(o.contents, "--contents", "%");
+  once_each(o.confining, "--confining", "Pa");
   return true;
 }
 
@@ -151,6 +157,7 @@ dem::Law make_law(const Options& o, double friction) {
 // Servo every axis to `stress` until all three agree within 1 % (or the step budget ends).
 void consolidate(Simulation& s, double stress, long max_steps) {
   for (long i = 0; i < max_steps; ++i) {
+    cli::check_interrupt();
     for (int axis = 0; axis < 3; ++axis) dem::servo(s, axis, stress);
     s.step();
     if (i % 200 == 0 && i > 2000) {
@@ -191,17 +198,36 @@ struct Curve {
   double residual_p = 0;  // the mean stress at the end: residual_q / residual_p, the critical-state ratio if reached
 };
 
+// Section 3's parameters for `content` [%] on the packed sample: beta_0 by
+// bisection; refused (before any test runs) where the content cannot be reached.
+bondlaw::CementationParameters<double>::Values cementation_for(const Simulation& s, const Options& o, double content) {
+  bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
+  const std::vector<bondlaw::CandidatePair<double>> pairs = dem::candidate_pairs(s);
+  try {
+    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, pairs, dem::solids_volume(s));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("--contents " + cli::format_number(content) + ": " + e.what());
+  }
+  const double achieved =
+      100 * bondlaw::bond_content(bondlaw::CementationParameters<double>(c), pairs, dem::solids_volume(s));
+  if (std::abs(achieved - content) > 0.02 * content)
+    throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
+                             cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
+                             cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(c.beta_0) + ")");
+  return c;
+}
+
+// The files of a test are named by its content's exact text: DIR/<test>_<tag>.csv, <tag> = "1.04pct".
+std::string content_tag(double content) { return cli::format_number(content) + "pct"; }
+
 // One test of `content` at `confining` on a copy of the packed sample; its files are DIR/<test>_<tag>.csv.
-Curve run_content(Simulation s, const Options& o, double content, double confining, const std::string& tag) {
+Curve run_content(Simulation s, const Options& o, double content,
+                  const bondlaw::CementationParameters<double>::Values& cementation, double confining,
+                  const std::string& tag) {
   if (content > 0) {
-    bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
-    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, dem::candidate_pairs(s), dem::solids_volume(s));
-    const double achieved = cement(s, bondlaw::CementationParameters<double>(c)) * 100;
-    if (std::abs(achieved - content) > 0.02 * content)
-      throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
-                               cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
-                               cli::format_number(achieved) + " % at beta_0 = " + cli::format_number(c.beta_0) + ")");
-    std::printf("  bond content %.2f %%: beta_0 = %.3f (%s), %zu bonds\n", achieved, c.beta_0,
+    // The content cementation_for checked: the same candidate pairs.
+    const double achieved = cement(s, bondlaw::CementationParameters<double>(cementation)) * 100;
+    std::printf("  bond content %.2f %%: beta_0 = %.3f (%s), %zu bonds\n", achieved, cementation.beta_0,
                 paper_beta_0(content).c_str(), s.bonds.size());
   } else {
     std::printf("  uncemented\n");
@@ -237,6 +263,7 @@ Curve run_content(Simulation s, const Options& o, double content, double confini
   Curve c;
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i <= o.shear_steps; ++i) {
+    cli::check_interrupt();
     dem::servo(s, 0, lateral);
     dem::servo(s, 1, lateral);
     if (unconfined) {  // the lateral walls retreat at twice the axial rate at least: the sample stands free
@@ -334,7 +361,7 @@ Simulation loose_sample(const Options& o, double friction) {
 // the tests' friction 0.5 at the same stress.
 Simulation pack(const Options& o, double friction) {
   Simulation s = loose_sample(o, friction);
-  dem::compact(s, 0.5, 400000);
+  dem::compact(s, 0.5, 400000, cli::check_interrupt);
   consolidate(s, 50e3, 100000);
   s.law_ = make_law(o, 0.5);
   consolidate(s, 50e3, 20000);
@@ -424,7 +451,7 @@ int run(const Options& o) {
   }
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
     Simulation s = loose_sample(o, 0.1);
-    dem::compact(s, 1.0, o.profile_steps);
+    dem::compact(s, 1.0, o.profile_steps, cli::check_interrupt);
     const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
     std::printf("profile over %ld compaction steps: %.1f us per step, %zu pairs, %.2e contact-steps/s; law %.0f %%, "
                 "neighbour search %.0f %%, walls and integration %.0f %%\n",
@@ -445,24 +472,31 @@ int run(const Options& o) {
   summary.print("test,content_percent,confining_kPa,void_ratio,spheres,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,"
                 "p_at_peak_kPa,file_tag,final_q_over_p\n");
   const double void_ratio = void_ratio_of(s);
+  // Every content's cementation settled before the first test runs (an unreachable one stops here).
+  std::vector<bondlaw::CementationParameters<double>::Values> cementations;
+  for (const double content : o.contents)
+    cementations.push_back(content > 0 ? cementation_for(s, o, content)
+                                       : bondlaw::CementationParameters<double>::Values{});
   const bool unconfined = o.test == "unconfined";
   // Unconfined: one test per content (no confining stress); several pressures: the pressure in the names.
   const std::vector<double> pressures = unconfined ? std::vector<double>{0.0} : o.confining;
   for (const double confining : pressures) {
     if (pressures.size() > 1) std::printf("confining %g kPa\n", confining / 1e3);
-    for (const double content : o.contents) {
-      std::string tag = std::to_string(int(std::lround(content * 10)));
+    for (std::size_t k = 0; k < o.contents.size(); ++k) {
+      const double content = o.contents[k];
+      std::string tag = content_tag(content);
       if (pressures.size() > 1) {
         tag += '_';
         tag += cli::format_number(confining / 1e3);
         tag += "kPa";
       }
-      const Curve c = run_content(s, o, content, confining, tag);
+      const Curve c = run_content(s, o, content, cementations[k], confining, tag);
       const double final_ratio =  // nan where nothing bears on the walls any more
           c.residual_p > 0 ? c.residual_q / c.residual_p : std::numeric_limits<double>::quiet_NaN();
       std::printf("%.2f,%.2f,%.2f,%.2f,%.2f,%.3f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6,
                   c.residual_q / 1e3, c.p_at_peak / 1e3, final_ratio);
-      summary.print("%s,%g,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f\n", o.test.c_str(), content, confining / 1e3,
+      summary.print("%s,%s,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f\n", o.test.c_str(),
+                    cli::format_number(content).c_str(), confining / 1e3,
                     void_ratio, o.spheres, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
                     c.p_at_peak / 1e3, tag.c_str(), final_ratio);
     }

@@ -69,7 +69,7 @@ TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statisti
   CHECK(stiffness[0] < stiffness[1]);
   CHECK(stiffness[1] <= stiffness[3] * 1.2);  // stiffness grows with content (noisy at 300 spheres)
 
-  for (const char* tag : {"10", "30"}) {
+  for (const char* tag : {"1pct", "3pct"}) {
     std::ifstream csv(out + "/breakage_" + tag + ".csv");
     REQUIRE(csv);
     std::string row;
@@ -103,7 +103,7 @@ TEST_CASE("results do not depend on the number of OpenMP threads") {
   std::system("mkdir -p threads_1 threads_2");
   REQUIRE(std::system(("OMP_NUM_THREADS=1 " + base + "threads_1 > /dev/null").c_str()) == 0);
   REQUIRE(std::system(("OMP_NUM_THREADS=2 " + base + "threads_2 > /dev/null").c_str()) == 0);
-  for (const char* file : {"/triaxial_10.csv", "/breakage_10.csv"}) {
+  for (const char* file : {"/triaxial_1pct.csv", "/breakage_1pct.csv"}) {
     std::ifstream a(std::string("threads_1") + file), b(std::string("threads_2") + file);
     std::stringstream sa, sb;
     sa << a.rdbuf();
@@ -128,7 +128,7 @@ TEST_CASE("unconfined compression (Fig. 17): the cemented sample stands, the unc
   CHECK(peak[0] < 0.1 * peak[1]);   // no cohesion without cement: the seating stress and inertia only
   CHECK(stiffness[1] > 5 * stiffness[0]);
   // The lateral walls do not confine: the volume is not measured (nan in the curve).
-  std::ifstream curve(out + "/unconfined_10.csv");
+  std::ifstream curve(out + "/unconfined_1pct.csv");
   std::string header, first;
   std::getline(curve, header);
   std::getline(curve, first);
@@ -143,7 +143,7 @@ TEST_CASE("bonds made unbreakable from a strain (Fig. 22); breakage and dilation
                               " --spheres 150 --contents 1 --shear-steps 8000 --strain 0.04 --unbreakable-from 1 "
                               "--snapshots 0,2 --out " + out + " > /dev/null";
   REQUIRE(std::system(command.c_str()) == 0);
-  std::ifstream breakage(out + "/breakage_10.csv");
+  std::ifstream breakage(out + "/breakage_1pct.csv");
   std::string line;
   std::getline(breakage, line);
   int before = 0, after = 0;
@@ -154,7 +154,7 @@ TEST_CASE("bonds made unbreakable from a strain (Fig. 22); breakage and dilation
   CHECK(before > 0);  // bonds broke before 1 %
   CHECK(after == 0);  // and none after
   // The curve's rate columns: the breakage rate is the slope of the broken fraction, zero after 1 %.
-  std::ifstream curve(out + "/triaxial_10.csv");
+  std::ifstream curve(out + "/triaxial_1pct.csv");
   std::getline(curve, line);
   CHECK(line.find(",breakage_rate,dilation_rate") != std::string::npos);
   double previous_strain = 0, previous_broken = 0, worst = 0;
@@ -175,7 +175,7 @@ TEST_CASE("bonds made unbreakable from a strain (Fig. 22); breakage and dilation
   CHECK(rows > 30);
   CHECK(worst < 1);  // within the printed rounding of the columns (1e-5 of the fraction over ~1e-3 of strain)
   // beta_b of the intact bonds: within beta_0 +- w at every snapshot, fewer at 2 % than at 0 %.
-  std::ifstream sizes(out + "/bond_sizes_10.csv");
+  std::ifstream sizes(out + "/bond_sizes_1pct.csv");
   std::getline(sizes, line);
   CHECK(line == "axial_strain_percent,beta_b");
   std::map<int, int> count;
@@ -195,7 +195,7 @@ TEST_CASE("--axial-strain: the shear stage ends at (H0 - H)/H0 = the given %, as
   std::system(("mkdir -p " + out).c_str());
   REQUIRE(std::system((std::string(CEMENTED_TRIAXIAL_EXE) + " --spheres 60 --contents 0 --shear-steps 2000 "
                        "--axial-strain 2.5 --out " + out + " > /dev/null").c_str()) == 0);
-  std::ifstream curve(out + "/triaxial_0.csv");
+  std::ifstream curve(out + "/triaxial_0pct.csv");
   std::string line, last;
   while (std::getline(curve, line)) last = line;
   CHECK(std::stod(last.substr(0, last.find(','))) == doctest::Approx(0.025).epsilon(2e-3));

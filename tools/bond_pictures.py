@@ -5,7 +5,7 @@ by intact bonds (Fig. 11), and the intact bonds coloured by how close they
 are to breaking (fs2 + fr2 + ft2 of Eq. 13, 1 at breakage).
 
     tools/bond_pictures.py DIR PREFIX_CLUSTERS PREFIX_BONDS OUT_DIR
-    e.g. tools/bond_pictures.py run triaxial_10_at_7pct triaxial_10_at_1pct docs/figures
+    e.g. tools/bond_pictures.py run triaxial_1pct_at_7pct triaxial_1pct_at_1pct docs/figures
 Reads DIR/<prefix>_spheres.vtp and _bonds.vtp (Debian's python3-vtk9),
 draws with matplotlib; writes OUT_DIR/bond_clusters.png and bond_states.png.
 """

@@ -7,7 +7,8 @@ shaded.
 
     tools/studies_plot.py OUT PICTURE.png TEST[=LABEL] [TEST[=LABEL] ...]
 
-Each TEST is a directory OUT/TEST/seed<N>/ holding triaxial_10.csv (the 1 % test).
+Each TEST is a directory OUT/TEST/seed<N>/ holding triaxial_1pct.csv (the 1 % test;
+triaxial_10.csv in runs made before the files were named by the content's exact text).
 """
 
 import glob
@@ -21,7 +22,11 @@ from triaxial_axes import finish, mean_and_spread, triaxial_axes  # tools/triaxi
 def seed_curves(out, test):
     """The 1 % curves of every finished seed of OUT/TEST, cut to the shortest."""
     runs = []
-    for path in sorted(glob.glob(os.path.join(out, test, "seed*", "triaxial_10.csv"))):
+    for seed in sorted(glob.glob(os.path.join(out, test, "seed*"))):
+        path = next((p for p in (os.path.join(seed, f) for f in ("triaxial_1pct.csv", "triaxial_10.csv"))
+                     if os.path.exists(p)), None)
+        if path is None:
+            continue
         if os.path.exists(os.path.join(os.path.dirname(path), "done")):
             runs.append(np.genfromtxt(path, delimiter=",", names=True))
     if not runs:

@@ -1,10 +1,14 @@
 // Output of the project's programs, with nothing lost silently: every write,
 // flush and close is checked (a full disk is an error naming the file, never
-// a truncated file and exit status 0), an output directory is proved
-// writable before any computation, and main() goes through run_program(),
-// which turns errors into a message and a nonzero exit status.
+// a truncated file and exit status 0), a file is written under NAME.partial
+// and renamed to NAME once closed (an interrupted run leaves nothing that
+// looks complete), an output directory is proved writable before any
+// computation, and main() goes through run_program(), which turns errors
+// into a message and a nonzero exit status and SIGINT/SIGTERM into a clean
+// stop (check_interrupt() in the long loops) with status 128 + signal.
 #pragma once
 
+#include <csignal>
 #include <cerrno>
 #include <cstdarg>
 #include <cstdio>
@@ -20,7 +24,33 @@
 
 namespace cli {
 
-// A file written with printf-style calls; "-" is standard output.
+// The signal that asked the program to stop (0: none yet).
+inline volatile std::sig_atomic_t interrupt_signal = 0;
+
+extern "C" inline void record_interrupt(int signal) {
+  interrupt_signal = signal;
+  std::signal(signal, SIG_DFL);  // a second one ends the program at once
+}
+
+// A run stopped by SIGINT or SIGTERM (run_program reports it).
+struct Interrupted : std::runtime_error {
+  int signal;
+  explicit Interrupted(int s)
+      : std::runtime_error(std::string("interrupted by ") + (s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal") +
+                           ": the files of the test in progress are left as *.partial (incomplete)"),
+        signal(s) {}
+};
+
+// Throws Interrupted once a SIGINT or SIGTERM has arrived: called between time steps.
+inline void check_interrupt() {
+  if (interrupt_signal != 0) throw Interrupted(interrupt_signal);
+}
+
+// A file written with printf-style calls under PATH.partial, renamed to PATH
+// by close() (left as PATH.partial when the program stops before); "-" is
+// standard output. A PATH that exists as something other than a regular file
+// (a device such as /dev/null, a pipe, a symbolic link) is written in place:
+// renaming onto it would replace it.
 class OutputFile {
  public:
   explicit OutputFile(std::string path) : path_(std::move(path)) {
@@ -28,7 +58,11 @@ class OutputFile {
       file_ = stdout;
       return;
     }
-    file_ = std::fopen(path_.c_str(), "w");
+    std::error_code ec;
+    const auto status = std::filesystem::symlink_status(path_, ec);
+    renamed_ = status.type() == std::filesystem::file_type::not_found ||
+               status.type() == std::filesystem::file_type::regular;
+    file_ = std::fopen(written_path().c_str(), "w");
     if (!file_) fail("cannot open for writing");
   }
   OutputFile(const OutputFile&) = delete;
@@ -63,7 +97,12 @@ class OutputFile {
       fail("write failed");
     }
     if (!closed) fail("close failed");
+    if (f != stdout && renamed_ && std::rename(written_path().c_str(), path_.c_str()) != 0)
+      fail("cannot rename the finished file");
   }
+
+  // Where the file is while it is written.
+  std::string written_path() const { return renamed_ ? path_ + ".partial" : path_; }
 
  private:
   [[noreturn]] void fail(const char* what) const {
@@ -73,6 +112,7 @@ class OutputFile {
   }
 
   std::string path_;
+  bool renamed_ = false;  // written as PATH.partial, renamed when closed
   std::FILE* file_ = nullptr;
 };
 
@@ -101,6 +141,8 @@ inline void require_writable_directory(const std::string& dir) {
 // and checked before a successful exit.
 template <class Body>
 int run_program(const char* program, Body&& body) {
+  std::signal(SIGINT, record_interrupt);
+  std::signal(SIGTERM, record_interrupt);
   try {
     const int status = body();
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
@@ -108,6 +150,10 @@ int run_program(const char* program, Body&& body) {
       return 1;
     }
     return status;
+  } catch (const Interrupted& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 128 + e.signal;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s: %s\n(%s --help lists the options)\n", program, e.what(), program);
     return 2;

@@ -74,9 +74,12 @@ inline std::vector<bondlaw::CandidatePair<double>> candidate_pairs(const Simulat
 // Strain-controlled compaction: all walls move in at a fixed speed (a
 // thousandth of a radius per step) until the solid fraction reaches `target`
 // (wall stresses of a loose gas of spheres are too noisy to stop on).
-inline void compact(Simulation& s, double target, long max_steps) {
+// `before_step()` runs before each step (a program's interrupt check).
+template <class BeforeStep = void (*)()>
+void compact(Simulation& s, double target, long max_steps, BeforeStep&& before_step = [] {}) {
   const double speed = 1e-3 * s.mean_radius() / s.dt;
   for (long i = 0; i < max_steps && solid_fraction(s) < target; ++i) {
+    before_step();
     s.wall_velocity_low = {speed, speed, 2 * speed};
     s.wall_velocity_high = {-speed, -speed, -2 * speed};
     s.step();

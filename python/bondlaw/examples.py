@@ -126,22 +126,42 @@ def triaxial(out=None, progress=True, test="triaxial", **options):
         directory = out or scratch
         lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=None,
                     progress=progress, description=f"cemented_triaxial --test {test}")
-        result = {"log": lines}
-        with open(os.path.join(directory, "summary.csv"), newline="") as f:
-            summary = list(csv.DictReader(f))  # a row per test, with its files' tag (text: "10", "10_200kPa")
-        several = len({row["confining_kPa"] for row in summary}) > 1
-        for row in summary:
-            tag = row["file_tag"]
-            entry = {"curve": read_csv(os.path.join(directory, f"{test}_{tag}.csv"))}
-            for key, name in (("breakage", "breakage"), ("clusters", "clusters"), ("bond_sizes", "bond_sizes")):
-                path = os.path.join(directory, f"{name}_{tag}.csv")  # clusters, bond_sizes: with snapshots=[...]
-                if os.path.exists(path):
-                    entry[key] = read_csv(path)
-            entry["peak_q_kPa"] = float(np.nanmax(entry["curve"]["q_kPa"]))
-            entry["p_at_peak_kPa"] = float(row["p_at_peak_kPa"])
-            content = float(row["content_percent"])
-            key = (content, float(row["confining_kPa"]) * 1e3) if several else content
-            result[key] = entry
+        return {"log": lines, **read_triaxial(directory, test)}
+
+
+class IncompleteOutput(RuntimeError):
+    """An output directory of a run that did not finish (interrupted, or still running)."""
+
+
+def read_triaxial(directory, test="triaxial"):
+    """The results of a finished cemented_triaxial run in `directory`, as
+    triaxial() returns them (without "log"). Raises IncompleteOutput where
+    the run did not finish: summary.csv (written last) missing, or a file
+    still under its NAME.partial name."""
+    partial = sorted(f for f in os.listdir(directory) if f.endswith(".partial"))
+    summary_path = os.path.join(directory, "summary.csv")
+    if partial or not os.path.exists(summary_path):
+        raise IncompleteOutput(f"{directory}: the output of an unfinished run ("
+                               + (f"incomplete files: {', '.join(partial)}" if partial else "no summary.csv")
+                               + "): run it again")
+    with open(summary_path, newline="") as f:
+        summary = list(csv.DictReader(f))  # a row per test, with its files' tag ("1pct", "1.04pct_200kPa")
+    several = len({row["confining_kPa"] for row in summary}) > 1
+    result = {}
+    for row in summary:
+        tag = row["file_tag"]
+        entry = {"curve": read_csv(os.path.join(directory, f"{test}_{tag}.csv"))}
+        for key, name in (("breakage", "breakage"), ("clusters", "clusters"), ("bond_sizes", "bond_sizes")):
+            path = os.path.join(directory, f"{name}_{tag}.csv")  # clusters, bond_sizes: with snapshots=[...]
+            if os.path.exists(path):
+                entry[key] = read_csv(path)
+        entry["peak_q_kPa"] = float(np.nanmax(entry["curve"]["q_kPa"]))
+        entry["p_at_peak_kPa"] = float(row["p_at_peak_kPa"])
+        content = float(row["content_percent"])
+        key = (content, float(row["confining_kPa"]) * 1e3) if several else content
+        if key in result:
+            raise ValueError(f"{summary_path}: two rows for {key}")
+        result[key] = entry
     return result
 
 

@@ -34,10 +34,10 @@ def test_vtk_snapshots_and_clusters():
         log = subprocess.run([program, "--spheres", "60", "--contents", "3", "--shear-steps", "3000", "--strain",
                               "0.04", "--snapshots", "0,3", "--out", out], capture_output=True, text=True, check=True)
         bonds_formed = int(log.stdout.split(" bonds")[0].rsplit(" ", 1)[1])
-        histogram = bondlaw.examples.read_csv(os.path.join(out, "clusters_30.csv"))
+        histogram = bondlaw.examples.read_csv(os.path.join(out, "clusters_3pct.csv"))
         for strain in ("0", "3"):
-            spheres = read(os.path.join(out, f"triaxial_30_at_{strain}pct_spheres.vtp"))
-            bonds = read(os.path.join(out, f"triaxial_30_at_{strain}pct_bonds.vtp"))
+            spheres = read(os.path.join(out, f"triaxial_3pct_at_{strain}pct_spheres.vtp"))
+            bonds = read(os.path.join(out, f"triaxial_3pct_at_{strain}pct_bonds.vtp"))
             assert spheres.GetNumberOfPoints() == 60 and spheres.GetNumberOfVerts() == 60
             radius = vtk_to_numpy(spheres.GetPointData().GetArray("radius"))
             assert ((radius >= 0.8e-4) & (radius <= 1.2e-4)).all()

@@ -1,6 +1,6 @@
 #!/bin/bash
-# The programs as a user runs them: --help, bad options, a full disk and an
-# unwritable output directory. Each case names what must happen; the test
+# The programs as a user runs them: --help, bad options, a full disk, an
+# unwritable output directory and an interrupt. Each case names what must happen; the test
 # fails on the first case that does not.
 #   command_lines.sh BONDED_PAIR CEMENTED_TRIAXIAL BOND_PROPERTIES [MAKE_SAMPLE] WORKDIR
 set -uo pipefail
@@ -73,7 +73,7 @@ expect 2 "--confining: 0 is out of range; valid range: \(0, 1e\+09\]" -- "$triax
 # A confining-pressure list: each content at each pressure on the one sample, files named by both.
 expect 0 "^confining 200 kPa" -- "$triaxial" --spheres 20 --contents 0,1 --confining 50e3,200e3 --shear-steps 20 \
   --out pressures
-for tag in 0_50kPa 10_50kPa 0_200kPa 10_200kPa; do
+for tag in 0pct_50kPa 1pct_50kPa 0pct_200kPa 1pct_200kPa; do
   [ -s pressures/triaxial_$tag.csv ] && [ -s pressures/breakage_$tag.csv ] || fail "--confining list: no files for $tag"
   grep -q ",$tag," pressures/summary.csv || fail "--confining list: summary.csv has no row for $tag"
 done
@@ -81,17 +81,54 @@ done
 # --shear-steps below 5 used to divide by zero (SIGFPE) in the progress report.
 for n in 1 3; do
   expect 0 "^0.00,[-0-9.]+,[-0-9.]+," -- "$triaxial" --spheres 20 --contents 0 --shear-steps $n --out steps_$n
-  [ "$(wc -l <steps_$n/triaxial_0.csv)" -ge 2 ] || fail "--shear-steps $n wrote no CSV rows"
+  [ "$(wc -l <steps_$n/triaxial_0pct.csv)" -ge 2 ] || fail "--shear-steps $n wrote no CSV rows"
+done
+# Contents are named by their exact text: 1 and 1.04 % keep files and summary rows of their own; a content
+# given twice, or one that cannot be reached, is refused before the first test runs.
+expect 0 "^1.04,[0-9.]+," -- "$triaxial" --spheres 20 --contents 1,1.04 --shear-steps 20 --out near_contents
+for tag in 1pct 1.04pct; do
+  [ -s near_contents/triaxial_$tag.csv ] && [ "$(grep -c ",$tag," near_contents/summary.csv)" = 1 ] ||
+    fail "--contents 1,1.04: no file or not one summary row for $tag"
+done
+cmp -s near_contents/triaxial_1pct.csv near_contents/triaxial_1.04pct.csv && fail "--contents 1,1.04: one curve twice"
+expect 2 "--contents: 1 % is given twice" -- "$triaxial" --contents 1,1
+expect 1 "--contents 0.04: bondlaw: bond content 0.0004 cannot be reached" -- \
+  "$triaxial" --spheres 20 --contents 0,0.04 --shear-steps 2000 --out unreachable
+[ -e unreachable/triaxial_0pct.csv ] || [ -e unreachable/triaxial_0pct.csv.partial ] &&
+  fail "--contents 0,0.04: the uncemented test ran before the unreachable content was refused"
+
+# SIGTERM or SIGINT in the shear stage: a message, status 128 + signal, and nothing that looks complete (the
+# test in progress left as *.partial, no summary.csv).
+for signal in TERM INT; do
+  dir=interrupted_$signal
+  "$triaxial" --spheres 100 --contents 0 --shear-steps 100000000 --out "$dir" >"$dir.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do [ -e "$dir/triaxial_0pct.csv.partial" ] && break; sleep 0.1; done  # in the shear stage
+  sleep 0.5
+  kill -s "$signal" $pid
+  wait $pid
+  code=$?
+  want=$([ $signal = TERM ] && echo 143 || echo 130)
+  [ "$code" = "$want" ] || fail "SIG$signal: status $code, expected $want"
+  grep -q "cemented_triaxial: interrupted by SIG$signal: the files of the test in progress are left as \*.partial" \
+    "$dir.log" || fail "SIG$signal: no message: $(tail -1 "$dir.log")"
+  [ -e "$dir/triaxial_0pct.csv.partial" ] && [ ! -e "$dir/triaxial_0pct.csv" ] && [ ! -e "$dir/summary.csv" ] ||
+    fail "SIG$signal: files that look complete: $(ls "$dir")"
 done
 
 # A full disk: an error naming the file, never status 0.
 expect 1 "/dev/full: write failed: No space left on device" -- "$bonded_pair" --csv /dev/full
 expect 1 "standard output: write failed" -- bash -c "'$bonded_pair' > /dev/full"
-mkdir -p full_disk && ln -sf /dev/full full_disk/triaxial_0.csv
+# (A file is written as NAME.partial and renamed when complete; a link at NAME is written through, in place.)
+mkdir -p full_disk && ln -sf /dev/full full_disk/triaxial_0pct.csv
 mkdir -p full_packing && ln -sf /dev/full full_packing/packing.data
+mkdir -p full_partial && ln -sf /dev/full full_partial/triaxial_0pct.csv.partial
+expect 1 "full_partial/triaxial_0pct.csv: write failed: No space left on device" -- \
+  "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --out full_partial
+[ -c /dev/full ] || fail "/dev/full is no longer the device: $(ls -l /dev/full)"
 expect 1 "full_packing/packing.data: write failed: No space left on device" -- \
   "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --lammps-packing full_packing --out packing_out
-expect 1 "full_disk/triaxial_0.csv: write failed: No space left on device" -- \
+expect 1 "full_disk/triaxial_0pct.csv: write failed: No space left on device" -- \
   "$triaxial" --spheres 20 --contents 0 --shear-steps 400 --out full_disk
 expect 1 "standard output: write failed" -- bash -c "'$properties' > /dev/full"
 
