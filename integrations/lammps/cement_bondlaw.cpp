@@ -9,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <numbers>
@@ -69,6 +70,20 @@ std::vector<Sphere> gather_spheres(LAMMPS *lmp, MPI_Comm world, int groupbit) {
   return spheres;
 }
 
+// Every sphere with a finite centre and a finite radius > 0: cement_pair's
+// gaps and the cell list below need them.
+void check_spheres(Error *error, const std::vector<Sphere> &spheres) {
+  for (const Sphere &s : spheres) {
+    if (!std::isfinite(s.x.x) || !std::isfinite(s.x.y) || !std::isfinite(s.x.z))
+      fail_all(error, std::string(command_name) + ": atom " + std::to_string(s.tag) + " is at (" + shortest(s.x.x) +
+                          ", " + shortest(s.x.y) + ", " + shortest(s.x.z) + "); positions must be finite");
+    if (!(std::isfinite(s.radius) && s.radius > 0))
+      fail_all(error, std::string(command_name) + ": atom " + std::to_string(s.tag) + " has radius " +
+                          shortest(s.radius) +
+                          "; valid range: (0, inf), finite (leave point particles out of the group)");
+  }
+}
+
 // Candidate pairs: every pair of spheres a < b (atom IDs) with gap <= m0 Ds,
 // which covers every pair any beta_b <= 1 can bond; in (a, b) order.
 struct Candidate {
@@ -77,16 +92,22 @@ struct Candidate {
   double overlap;  // R1 + R2 - distance, as the bond style's kinematics give it
 };
 
-std::vector<Candidate> candidate_pairs(Domain *domain, const std::vector<Sphere> &spheres, double m0) {
+std::vector<Candidate> candidate_pairs(Error *error, Domain *domain, const std::vector<Sphere> &spheres, double m0) {
   std::vector<Candidate> out;
   if (spheres.empty()) return out;
   double rmax = 0;
   for (const Sphere &s : spheres) rmax = std::max(rmax, s.radius);
-  const double reach = 2 * rmax * (1 + m0);  // the largest centre distance of a candidate
-  // A cell grid: over the box in periodic directions (positions wrapped for
-  // binning only), over the spheres' extent in the others.
+  // The largest centre distance of a candidate (gap <= m0 Ds (1 + 1e-12), Ds
+  // <= 2 rmax), with room for the rounding of the binning.
+  const double reach = 2 * rmax * (1 + m0) * (1 + 1e-9);
+  // Cells of side >= reach: over the box in periodic directions (positions
+  // wrapped for binning only), over the spheres' extent in the others; at most
+  // 2^20 a side, so that a cell's three indices make one 64-bit key. Only the
+  // occupied cells exist (the spheres sorted by key): memory goes with the
+  // sphere count, whatever the box or a stray sphere spans.
+  constexpr std::int64_t max_cells = std::int64_t(1) << 20;
   std::array<double, 3> low{}, length{};
-  std::array<int, 3> cells{};
+  std::array<std::int64_t, 3> cells{};
   std::array<bool, 3> periodic{};
   const auto component = [](const V &x, int d) { return d == 0 ? x.x : d == 1 ? x.y : x.z; };
   for (int d = 0; d < 3; ++d) {
@@ -103,49 +124,60 @@ std::vector<Candidate> candidate_pairs(Domain *domain, const std::vector<Sphere>
       low[std::size_t(d)] = lo;
       length[std::size_t(d)] = std::max(hi - lo, reach);
     }
-    cells[std::size_t(d)] = std::clamp(int(length[std::size_t(d)] / reach), 1, 1000);
+    const double n = length[std::size_t(d)] / reach;  // NaN where both are infinite: one cell
+    cells[std::size_t(d)] = !(n >= 1) ? 1 : n >= double(max_cells) ? max_cells : std::int64_t(n);
   }
   const auto cell_of = [&](const V &x, int d) {
     double p = component(x, d) - low[std::size_t(d)];
     if (periodic[std::size_t(d)]) p -= length[std::size_t(d)] * std::floor(p / length[std::size_t(d)]);
-    return std::clamp(int(p / length[std::size_t(d)] * cells[std::size_t(d)]), 0, cells[std::size_t(d)] - 1);
+    const std::int64_t n = cells[std::size_t(d)];
+    const double q = p / length[std::size_t(d)] * double(n);
+    return !(q > 0) ? std::int64_t(0) : q >= double(n - 1) ? n - 1 : std::int64_t(q);
   };
-  const auto flat = [&](int x, int y, int z) {
-    return (std::size_t(z) * std::size_t(cells[1]) + std::size_t(y)) * std::size_t(cells[0]) + std::size_t(x);
+  const auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(z) << 40) | (std::uint64_t(y) << 20) | std::uint64_t(x);
   };
-  std::vector<std::vector<std::size_t>> members(std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]));
+  std::vector<std::pair<std::uint64_t, std::size_t>> binned(spheres.size());  // (cell, sphere), sorted
   for (std::size_t k = 0; k < spheres.size(); ++k)
-    members[flat(cell_of(spheres[k].x, 0), cell_of(spheres[k].x, 1), cell_of(spheres[k].x, 2))].push_back(k);
+    binned[k] = {key(cell_of(spheres[k].x, 0), cell_of(spheres[k].x, 1), cell_of(spheres[k].x, 2)), k};
+  std::sort(binned.begin(), binned.end());
 
-  std::vector<std::size_t> near, partners;
+  std::vector<std::uint64_t> near;
+  std::vector<std::size_t> partners;
   for (std::size_t a = 0; a < spheres.size(); ++a) {
     const Sphere &s = spheres[a];
-    const int c[3] = {cell_of(s.x, 0), cell_of(s.x, 1), cell_of(s.x, 2)};
+    const std::int64_t c[3] = {cell_of(s.x, 0), cell_of(s.x, 1), cell_of(s.x, 2)};
     near.clear();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          int index[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          std::int64_t index[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
           bool inside = true;
           for (int d = 0; d < 3; ++d) {
-            const int n = cells[std::size_t(d)];
+            const std::int64_t n = cells[std::size_t(d)];
             if (periodic[std::size_t(d)]) index[d] = (index[d] % n + n) % n;
             else inside = inside && index[d] >= 0 && index[d] < n;
           }
-          if (inside) near.push_back(flat(index[0], index[1], index[2]));
+          if (inside) near.push_back(key(index[0], index[1], index[2]));
         }
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());  // a grid of 1 or 2 cells: each once
     partners.clear();
-    for (std::size_t cell : near)
-      for (std::size_t b : members[cell])
-        if (b > a) partners.push_back(b);
+    for (std::uint64_t cell : near)
+      for (auto it = std::lower_bound(binned.begin(), binned.end(), std::pair<std::uint64_t, std::size_t>{cell, 0});
+           it != binned.end() && it->first == cell; ++it)
+        if (it->second > a) partners.push_back(it->second);
     std::sort(partners.begin(), partners.end());
     for (std::size_t b : partners) {
       const Sphere &t = spheres[b];
       V branch = t.x - s.x;
       domain->minimum_image(branch.x, branch.y, branch.z);
       const double distance = bondlaw::norm(branch);
+      if (distance == 0)  // no line of centres: its normal would be NaN
+        fail_all(error, std::string(command_name) + ": atoms " + std::to_string(s.tag) + " and " +
+                            std::to_string(t.tag) + " have the same centre (" + shortest(s.x.x) + ", " +
+                            shortest(s.x.y) + ", " + shortest(s.x.z) +
+                            "); a bond needs distinct centres: move one or leave it out of the group");
       const double gap = distance - s.radius - t.radius;
       const double Ds = 2 * bondlaw::harmonic_mean_radius(s.radius, t.radius);
       if (gap > m0 * Ds * (1 + 1e-12)) continue;
@@ -215,9 +247,43 @@ void CementBondlaw::command(int narg, char **arg) {
 
   // Validated parameters (beta_0 for the content by bisection over the candidates, on every rank alike).
   std::vector<Sphere> spheres = gather_spheres(lmp, world, group->bitmask[igroup]);
+  check_spheres(error, spheres);
+  // Once per packing: a second call would find the bonded pairs again, draw
+  // them new Db and count their volume again, and its log and geometry file
+  // would not describe the bonds there are.
+  {
+    const int groupbit = group->bitmask[igroup];
+    const auto in_group = [&](tagint tag) {
+      const auto it = std::lower_bound(spheres.begin(), spheres.end(), tag,
+                                       [](const Sphere &s, tagint t) { return s.tag < t; });
+      return it != spheres.end() && it->tag == tag;
+    };
+    long long count = 0;
+    tagint first[2] = {MAXTAGINT, MAXTAGINT};  // the bond of the smallest IDs
+    for (int i = 0; i < atom->nlocal; ++i)
+      for (int m = 0; m < atom->num_bond[i]; ++m) {
+        const tagint own = atom->tag[i], partner = atom->bond_atom[i][m];
+        if (!(atom->mask[i] & groupbit) && !in_group(partner)) continue;
+        if (!force->newton_bond && own > partner) continue;  // counted with the copy on the partner
+        ++count;
+        const tagint lo = std::min(own, partner), hi = std::max(own, partner);
+        if (lo < first[0] || (lo == first[0] && hi < first[1])) first[0] = lo, first[1] = hi;
+      }
+    long long total = 0;
+    tagint lowest[2] = {0, 0};
+    MPI_Allreduce(&count, &total, 1, MPI_LONG_LONG, MPI_SUM, world);
+    MPI_Allreduce(&first[0], &lowest[0], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (first[0] != lowest[0]) first[1] = MAXTAGINT;
+    MPI_Allreduce(&first[1], &lowest[1], 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (total > 0)
+      fail_all(error, where + ": " + std::to_string(total) + " bonds already join atoms of group '" + arg[0] +
+                          "' (the first: atoms " + std::to_string(lowest[0]) + "-" + std::to_string(lowest[1]) +
+                          "); bondlaw/cement cements a packing once, all of its bonds in one call: read the "
+                          "packing without bonds (a data file with no Bonds section) and cement that");
+  }
   if (!std::isfinite(values.m0) || values.m0 < 0)
     fail_all(error, where + ": m0 = " + shortest(values.m0) + " is out of range; valid range: [0, inf), finite");
-  const std::vector<Candidate> candidates = candidate_pairs(domain, spheres, values.m0);
+  const std::vector<Candidate> candidates = candidate_pairs(error, domain, spheres, values.m0);
   std::vector<bondlaw::CandidatePair<double>> pairs;
   pairs.reserve(candidates.size());
   for (const Candidate &c : candidates) pairs.push_back(c.pair);
@@ -240,17 +306,12 @@ void CementBondlaw::command(int narg, char **arg) {
 
   // The bonds: stored with the atom of the smaller ID (newton_bond on) or with both (off), records formed now.
   const bool newton_bond = force->newton_bond;
-  long long mine[4] = {0, 0, 0, 0};  // added, parallel, serial, already bonded (counted where the smaller ID is)
+  long long mine[3] = {0, 0, 0};  // added, parallel, serial (counted where the smaller ID is)
   long long bonded = 0, defects = 0;
   double volume = 0;
   std::vector<std::pair<std::size_t, bondlaw::BondSite<double>>> sites;
   const auto add_bond = [&](int i, tagint partner, const Candidate &c, const bondlaw::BondSite<double> &site,
                             bool counted) {
-    for (int m = 0; m < atom->num_bond[i]; ++m)
-      if (atom->bond_atom[i][m] == partner) {
-        if (counted) ++mine[3];
-        return;
-      }
     const int slot = atom->num_bond[i];
     if (slot >= atom->bond_per_atom)
       fail_one(error, where + ": atom " + std::to_string(atom->tag[i]) + " needs more than " +
@@ -279,8 +340,8 @@ void CementBondlaw::command(int narg, char **arg) {
     if (i >= 0 && i < atom->nlocal) add_bond(i, second, c, site, true);
     if (!newton_bond && j >= 0 && j < atom->nlocal) add_bond(j, first, c, site, false);
   }
-  long long added[4] = {0, 0, 0, 0};
-  MPI_Allreduce(mine, added, 4, MPI_LONG_LONG, MPI_SUM, world);
+  long long added[3] = {0, 0, 0};
+  MPI_Allreduce(mine, added, 3, MPI_LONG_LONG, MPI_SUM, world);
   atom->nbonds += bigint(added[0]);
 
   if (!geometry_file.empty() && comm->me == 0) {  // what make_sample's sample.geometry holds, every write checked
@@ -302,7 +363,6 @@ void CementBondlaw::command(int narg, char **arg) {
                        " with m <= m0, " + std::to_string(defects) + " left as defects; " +
                        std::to_string(added[0]) + " bonds added (" + std::to_string(added[1]) + " parallel, " +
                        std::to_string(added[2]) + " serial)";
-    if (added[3] > 0) text += ", " + std::to_string(added[3]) + " pairs already bonded kept as they were";
     text += "; beta_0 = " + shortest(values.beta_0) + ", bond content " + shortest(100 * volume / solids) +
             " % of the solids";
     utils::logmesg(lmp, text + "\n");

@@ -11,11 +11,13 @@
 //                  [defects F] [seed S] [geometry FILE]
 //
 // Every rank gathers the group's positions and radii and computes the same
-// candidate list in atom-ID order, so the bonds and their Db do not depend on
-// the number of ranks; a pair's draws come from (seed, its two sphere ids)
-// with sphere id = atom ID - 1: a packing written by make_sample (atom i + 1
-// for the reference integrator's sphere i) cements exactly as make_sample
-// cements it.
+// candidate list in atom-ID order (a cell list of the occupied cells only),
+// so the bonds and their Db do not depend on the number of ranks; a pair's
+// draws come from (seed, its two sphere ids) with sphere id = atom ID - 1: a
+// packing written by make_sample (atom i + 1 for the reference integrator's
+// sphere i) cements exactly as make_sample cements it. Once per packing:
+// bonds already joining atoms of the group stop it, as do coincident centres
+// and non-finite positions or radii.
 #pragma once
 
 #include "pointers.h"

@@ -5,7 +5,10 @@
 # off, with beta_0 given or found for a bond content, with defects; the bonds'
 # states equal those of the sample.data route; a restart written right after
 # cementing keeps them; the LAMMPS-cemented sample pulled apart breaks as
-# make_sample's; bad input stops with a message naming the parameter.
+# make_sample's; bad input stops with a message naming the parameter; a
+# second call, or one on bonds read from a file, is refused; sparse packings
+# (a stray sphere, a gas in a big box) cement in bounded memory; coincident
+# centres and non-finite positions or radii stop naming the atoms.
 #   cement.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -uo pipefail
 lmp_bondlaw=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
@@ -22,6 +25,8 @@ variable        newton_bond index on
 variable        restart index no
 variable        special index "lj/coul 1 1 1"
 variable        type index 1
+variable        again index no
+variable        again_with index "seed 3"
 units           si
 atom_style      hybrid sphere bond
 boundary        f f f
@@ -32,6 +37,7 @@ if "${route} == cement" then "bond_style bondlaw" else "bond_style bondlaw geome
 bond_coeff      1 3.5e7 0.2 8e7 7e6 0.29
 comm_modify     vel yes
 if "${route} == cement" then "bondlaw/cement all ${type} geometry ${geometry} ${cement}"
+if "${again} == yes" then "bondlaw/cement all ${type} ${again_with}"
 if "${restart} == yes" then "write_restart ${out}/cemented.restart" "quit"
 label           states
 include         ${dir}/sample.in
@@ -121,4 +127,95 @@ bad special "bondlaw/cement: needs 'special_bonds lj/coul 1 1 1' first" "seed 3"
 bad_dir=tight bad no_room "bondlaw/cement: atom [0-9]+ needs more than 1 bonds" "seed 3"
 bad_geometry=missing/dir/g bad no_directory "bondlaw/cement: cannot write geometry file missing/dir/g" "seed 3"
 bad_geometry=/dev/full bad full_disk "bondlaw/cement: error writing geometry file /dev/full" "seed 3"
+
+# Once per packing: a second call (it drew new Db for the bonded pairs and
+# logged 'bond content 2 %' at 1.056 %), or a call on bonds read from a data
+# file, stops naming the bonds; the first call's bonds are make_sample's.
+refused="bonds already join atoms of group 'all' \(the first: atoms 1-[0-9]+\); bondlaw/cement cements a packing once"
+bad twice "bondlaw/cement: $plain_bonds $refused" "beta0 0.29 seed 3" -var again yes -var again_with "content 1 seed 3"
+check same_geometry twice/g plain/sample.geometry
+check grep -q "^bondlaw/cement: 300 spheres, .* $plain_bonds bonds added" twice/log.lammps
+lmp twice_2_off 2 cement.in -var dir plain -var newton_bond off -var cement "seed 3" -var geometry twice_2_off/g \
+  -var again yes && { echo "FAIL: twice_2_off ran"; failures=$((failures + 1)); }
+check expect_error twice_2_off "bondlaw/cement: $plain_bonds $refused"
+bad data_bonds "bondlaw/cement: $plain_bonds $refused" "seed 3" -var route data -var again yes
+
+# Sparse packings: memory goes with the sphere count, not the box (the cell
+# grid over the box took up to 1000^3 cells on every rank: 24 GB here, a
+# bad_alloc abort under the address-space limit; 1.2 GB with the stray sphere
+# at 0.08 m). Three spheres, one 0.3 m from the touching pair; a 50-sphere gas
+# in a periodic 500 m box (2^20 cells a side at most), one pair touching
+# across its boundary. On 1 and 2 ranks under a 4 GB address-space limit: each
+# makes its one bond and logs it; peak resident memory under 200 MB (~50 MB;
+# where /usr/bin/time is installed).
+spheres_data() {  # FILE LO HI, lines "x y z" on stdin: spheres of diameter 2e-4 m in the box [LO, HI]^3
+  awk -v lo="$2" -v hi="$3" 'BEGIN { OFMT = CONVFMT = "%.17g" } { x[NR] = $1; y[NR] = $2; z[NR] = $3 }
+    END { printf "spheres for bondlaw/cement\n\n%d atoms\n0 bonds\n1 atom types\n1 bond types\n4 extra bond per atom\n\n", NR
+          for (d = 1; d <= 3; ++d) print lo, hi, substr("xyz", d, 1) "lo", substr("xyz", d, 1) "hi"
+          print "\nAtoms # hybrid\n"; for (i = 1; i <= NR; ++i) print i, 1, x[i], y[i], z[i], 2e-4, 2650, 1 }' >"$1"
+}
+printf '0 0 0\n1.9e-4 0 0\n0.3 0.3 0.3\n' | spheres_data stray.data -1e-3 0.301
+{ awk 'BEGIN { for (i = 0; i < 48; ++i) print 100 * (i % 4) + 50, 100 * (int(i / 4) % 4) + 50, 100 * int(i / 16) + 50 }'
+  printf '499.9999 250 250\n9e-5 250 250\n'; } | spheres_data gas.data 0 500
+cat >sparse.in <<'DECK'
+variable        before index ""
+variable        inf atom 1e308*10
+variable        nan atom v_inf-v_inf
+units           si
+atom_style      hybrid sphere bond
+boundary        ${boundary}
+read_data       ${data}
+${before}
+special_bonds   lj/coul 1 1 1
+bond_style      bondlaw
+bond_coeff      1 3.5e7 0.2 8e7 7e6 0.29
+comm_modify     vel yes
+bondlaw/cement  all 1 seed 3 geometry ${out}/cemented.geometry
+DECK
+bounded() {  # NAME RANKS ARGS...: sparse.in with ARGS under the limit; its peak resident memory in NAME/rss [KB]
+  local name=$1 ranks=$2
+  shift 2
+  mkdir -p "$name"
+  local run=("$mpiexec" --oversubscribe -np "$ranks")
+  [ "$ranks" = 1 ] && run=()
+  [ -x /usr/bin/time ] && run=(/usr/bin/time -f %M -o "$name/rss" "${run[@]}")
+  (ulimit -v 4000000 && "${run[@]}" "$lmp_bondlaw" -in sparse.in -var out "$name" "$@" -log "$name/log.lammps" \
+    -screen none >"$name/screen.txt" 2>&1)
+}
+sparse() {  # NAME RANKS BOUNDARY DATA SPHERES BOND: one bond, BOND ("1 2"), logged and written, memory bounded
+  local name=$1 ranks=$2 boundary=$3 data=$4 spheres=$5 bond=$6 status rss
+  bounded "$name" "$ranks" -var boundary "$boundary" -var data "$data"
+  status=$?
+  rss=$(tail -n 1 "$name/rss" 2>/dev/null)
+  echo "$name: status $status, peak resident memory ${rss:-(not measured)} KB"
+  [ "$status" = 0 ] || { grep -h ERROR "$name/log.lammps" "$name/screen.txt" 2>/dev/null | head -1; return 1; }
+  grep -q "^bondlaw/cement: $spheres spheres, 1 candidate pairs, 1 with m <= m0, 0 left as defects; 1 bonds added \
+(1 parallel, 0 serial)" "$name/log.lammps" || { echo "$name: not the one bond in its log"; return 1; }
+  [ "$(awk 'NR > 1 { print $1, $2 }' "$name/cemented.geometry")" = "$bond" ] || { echo "$name: not bond $bond"; return 1; }
+  [ -z "$rss" ] || [ "$rss" -lt 200000 ]
+}
+for ranks in 1 2; do
+  check sparse stray_$ranks $ranks "f f f" stray.data 3 "1 2"
+  check sparse gas_$ranks $ranks "p p p" gas.data 50 "49 50"
+done
+
+# Spheres that cannot be bonded: coincident centres (a NaN normal), non-finite
+# positions and radii, radius 0 stop naming the atoms.
+printf '0 0 0\n1.9e-4 0 0\n0 3e-4 0\n' | spheres_data cluster.data -1e-3 1e-3
+check sparse cluster 1 "f f f" cluster.data 3 "1 2"  # as it is: one bond
+unbondable() {  # NAME PATTERN SET-COMMAND: cluster.data changed by SET-COMMAND before cementing
+  local name=$1 pattern=$2
+  if bounded "$name" 1 -var boundary "f f f" -var data cluster.data -var before "$3"; then
+    echo "FAIL: $name ran"; failures=$((failures + 1))
+  else
+    check expect_error "$name" "$pattern"
+  fi
+}
+unbondable coincident "bondlaw/cement: atoms 1 and 2 have the same centre \(0, 0, 0\); a bond needs distinct centres" \
+  "set atom 2 x 0"
+unbondable position_nan "bondlaw/cement: atom 3 is at \(-?nan, 3e-04, 0\); positions must be finite" "set atom 3 x v_nan"
+unbondable position_inf "bondlaw/cement: atom 3 is at \(0, inf, 0\); positions must be finite" "set atom 3 y v_inf"
+unbondable radius_inf "bondlaw/cement: atom 3 has radius inf; valid range: \(0, inf\), finite" "set atom 3 diameter v_inf"
+unbondable radius_nan "bondlaw/cement: atom 3 has radius -?nan; valid range" "set atom 3 diameter v_nan"
+unbondable radius_zero "bondlaw/cement: atom 3 has radius 0; valid range" "set atom 3 diameter 0"
 finish
