@@ -9,7 +9,7 @@ if(NOT LAMMPS_FOUND OR NOT MPI_FOUND)
 endif()
 find_program(BONDLAW_MPIEXEC NAMES mpirun mpiexec)
 
-add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp fix_bondlaw.cpp)
+add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp deck_bondlaw.cpp fix_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -79,6 +79,13 @@ if(BONDLAW_BUILD_TESTS)
                COMMAND bash ${deck_dir}/tests/triaxial.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:cemented_triaxial>
                        ${deck_dir}/in.cemented_triaxial ${BONDLAW_MPIEXEC} ${CMAKE_CURRENT_BINARY_DIR}/test_triaxial)
       set_tests_properties(lammps_triaxial PROPERTIES TIMEOUT 300)
+      # The triaxial deck's records across a crash and on a full disk, and the input it refuses.
+      foreach(name IN ITEMS continuation full_disk input)
+        add_test(NAME lammps_triaxial_${name}
+                 COMMAND bash ${deck_dir}/tests/triaxial_${name}.sh $<TARGET_FILE:lmp_bondlaw>
+                         $<TARGET_FILE:cemented_triaxial> ${deck_dir}/in.cemented_triaxial ${BONDLAW_MPIEXEC}
+                         ${CMAKE_CURRENT_BINARY_DIR}/test_triaxial_${name})
+      endforeach()
     endif()
     add_test(NAME lammps_input_errors
              COMMAND bash ${deck_dir}/tests/input_errors.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}

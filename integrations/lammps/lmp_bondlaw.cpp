@@ -1,5 +1,7 @@
 // lmp_bondlaw: a LAMMPS executable with bond_style bondlaw, the
-// bondlaw/cement command and the bondlaw/walls and bondlaw/leapfrog fixes registered.
+// bondlaw/cement command, the bondlaw/walls and bondlaw/leapfrog fixes and the
+// decks' records and checks (fixes bondlaw/record and bondlaw/dump, commands
+// bondlaw/write and bondlaw/check) registered.
 // Debian's LAMMPS has no PLUGIN package, so the style is added to the
 // bond-style map of a LAMMPS instance built here, which then reads its input
 // as lmp does (-in FILE, -var, -log, ...).
@@ -9,6 +11,7 @@
 
 #include "bond_bondlaw.h"
 #include "cement_bondlaw.h"
+#include "deck_bondlaw.h"
 #include "fix_bondlaw.h"
 #include "force.h"
 #include "input.h"
@@ -24,6 +27,14 @@ LAMMPS_NS::Fix *make_walls(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
 LAMMPS_NS::Fix *make_leapfrog(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
   return new LAMMPS_NS::FixBondlawLeapfrog(lmp, narg, arg);
 }
+LAMMPS_NS::Fix *make_record(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
+  return new LAMMPS_NS::FixBondlawRecord(lmp, narg, arg);
+}
+LAMMPS_NS::Fix *make_dump(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
+  return new LAMMPS_NS::FixBondlawDump(lmp, narg, arg);
+}
+LAMMPS_NS::Command *make_write(LAMMPS_NS::LAMMPS *lmp) { return new LAMMPS_NS::WriteBondlaw(lmp); }
+LAMMPS_NS::Command *make_check(LAMMPS_NS::LAMMPS *lmp) { return new LAMMPS_NS::CheckBondlaw(lmp); }
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -34,6 +45,10 @@ int main(int argc, char **argv) {
     (*lmp->input->command_map)["bondlaw/cement"] = &make_cement;
     (*lmp->modify->fix_map)["bondlaw/walls"] = &make_walls;
     (*lmp->modify->fix_map)["bondlaw/leapfrog"] = &make_leapfrog;
+    (*lmp->modify->fix_map)["bondlaw/record"] = &make_record;
+    (*lmp->modify->fix_map)["bondlaw/dump"] = &make_dump;
+    (*lmp->input->command_map)["bondlaw/write"] = &make_write;
+    (*lmp->input->command_map)["bondlaw/check"] = &make_check;
     lmp->input->file();
     delete lmp;
   }

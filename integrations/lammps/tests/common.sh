@@ -101,3 +101,11 @@ expect_error() {
     return 1
   fi
 }
+
+# triaxial_packing CEMENTED_TRIAXIAL DIR: a 300-sphere packing for
+# in.cemented_triaxial (DIR/packing.data, DIR/packing.in) from the reference
+# program's shortest run.
+triaxial_packing() {
+  "$1" --spheres 300 --contents 0 --axial-strain 0.1 --shear-steps 10 --lammps-packing "$2" --out "$2.reference" \
+    >"$2.log" 2>&1 || { cat "$2.log"; echo "FAIL: cemented_triaxial --lammps-packing $2"; return 1; }
+}
