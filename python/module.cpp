@@ -342,8 +342,8 @@ void def_types(py::module_& m) {
       .def_readonly("event", &Result::event);
   (void)F;
 
-  m.def(named<T>("contact_kinematics").c_str(), &bondlaw::contact_kinematics<T>, "x1"_a, "v1"_a, "w1"_a, "R1"_a, "x2"_a, "v2"_a, "w2"_a,
-        "R2"_a, "dt"_a, "A contact's kinematics from two spheres (kinematics.hpp)");
+  m.def(named<T>("contact_kinematics").c_str(), &bondlaw::checked_contact_kinematics<T>, "x1"_a, "v1"_a, "w1"_a, "R1"_a, "x2"_a, "v2"_a, "w2"_a,
+        "R2"_a, "dt"_a, "A contact's kinematics from two spheres (kinematics.hpp), checked: a non-finite input, a radius or dt not in (0, inf) or coincident centres raise ValueError");
 }
 
 // ---- batched: the caller's numpy columns, checked and bound in place ----

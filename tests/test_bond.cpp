@@ -96,3 +96,43 @@ TEST_CASE_TEMPLATE("bond springs: Fn,b = Kn,b (un - un at formation), Mt,b advan
   CHECK(lm.rolling_moment == bondlaw::Vec3<T>{});
   CHECK(lm.twisting_moment == T(0));
 }
+
+TEST_CASE_TEMPLATE("the tensile breaking opening Rnt/Kn,b: a pull just short of it holds, just past it breaks", T,
+                   float, double) {
+  const bondlaw::ContactLaw<T> law;
+  const T R = T(1e-4), Db = T(0.29) * T(2e-4);
+  for (const T Hb : {T(0), T(3e-6)}) {  // parallel, serial (the series spring)
+    INFO("Hb = ", Hb);
+    const auto bond = law.make_bond(R, R, Db, Hb);
+    const T opening = bondlaw::tensile_breaking_opening(bond);
+    CHECK(opening == bond.strength.Rnt / bond.normal_stiffness);
+    for (const auto& [factor, breaks] : {std::pair{T(0.999), false}, std::pair{T(1.001), true}}) {
+      bondlaw::ContactKinematics<T> k{};
+      k.normal = {0, 0, 1};
+      k.radius1 = k.radius2 = R;
+      k.dt = T(1e-9);
+      const auto formed = law.form_bond(bondlaw::ContactState<T>{}, bond, -Hb);
+      k.overlap = -Hb - factor * opening;  // pulled apart, straight along the normal
+      const auto result = law.step(formed, bond, k);
+      CHECK(result.event.occurred() == breaks);
+      if (breaks) CHECK(result.event.mode == bondlaw::FailureMode::tension);
+    }
+  }
+}
+
+TEST_CASE("a breaking opening the coordinates cannot resolve is warned of, with both numbers") {
+  // Eb/Ep = 1e6 makes the opening ~3e-14 m; float resolves ~1.2e-10 m at 1 mm, double ~2.2e-19 m.
+  const bondlaw::ParticleParameters<double> particle;
+  const bondlaw::BondMaterial<double> stiff({.youngs_modulus = 1e6 * particle->youngs_modulus});
+  const bondlaw::ContactLaw<double> law(particle, stiff);
+  const double opening = bondlaw::tensile_breaking_opening(law.make_bond(1e-4, 1e-4, 0.58e-4, 0));
+  CHECK(opening < 1e-13);
+  CHECK(bondlaw::coordinate_resolution(1e-3f) == std::nextafter(1e-3f, 1.f) - 1e-3f);
+  CHECK(bondlaw::coordinate_resolution(-1e-3) == std::nextafter(1e-3, 1.0) - 1e-3);
+  const std::string in_float = bondlaw::breaking_opening_warning(float(opening), 1e-3f);
+  CHECK(in_float.find("within 1000 ulps of what the float coordinates resolve at |x| = 0.001 m") != std::string::npos);
+  CHECK(in_float.find(" m a ulp") != std::string::npos);
+  CHECK(bondlaw::breaking_opening_warning(opening, 1e-3).empty());  // double: 1e5 ulps and more
+  CHECK(!bondlaw::breaking_opening_warning(opening, 1e3).empty());  // double, coordinates far from 0
+  CHECK(bondlaw::breaking_opening_warning(1e-6f, 1e-3f).empty());
+}

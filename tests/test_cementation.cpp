@@ -4,6 +4,8 @@
 // bond types by hand, defects at their rate, and the bisection on beta_0.
 #include <doctest/doctest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <bondlaw/bondlaw.hpp>
 #include <cmath>
@@ -158,4 +160,18 @@ TEST_CASE("bad cementation parameters are refused, naming the parameter and its 
   CHECK_THROWS_WITH_AS(C({.defects = 1}), doctest::Contains("cementation.defects = 1 is invalid; valid range: [0, 1)"),
                        std::invalid_argument);
   CHECK_NOTHROW(C({.beta_0 = 0.29, .w = 0}));
+}
+
+TEST_CASE_TEMPLATE("cement_pair refuses a NaN gap, a radius not in (0, inf) and coincident centres, naming the pair", T,
+                   float, double) {
+  const bondlaw::CementationParameters<T> c;
+  const T R = T(1e-4), nan = std::numeric_limits<T>::quiet_NaN();
+  CHECK(bondlaw::cement_pair(c, {3, 8, R, R, T(0)}).bonded);
+  for (const bondlaw::CandidatePair<T>& bad : {bondlaw::CandidatePair<T>{3, 8, R, R, nan},
+                                               bondlaw::CandidatePair<T>{3, 8, -R, -R, T(0)},
+                                               bondlaw::CandidatePair<T>{3, 8, R, T(0), T(0)},
+                                               bondlaw::CandidatePair<T>{3, 8, R, R, T(-2) * R},
+                                               bondlaw::CandidatePair<T>{3, 8, R, std::numeric_limits<T>::infinity(), T(0)}})
+    CHECK_THROWS_WITH_AS(bondlaw::cement_pair(c, bad), doctest::Contains("cement_pair: spheres 3 and 8: radii"),
+                         std::invalid_argument);
 }

@@ -186,9 +186,39 @@ TEST_CASE_TEMPLATE("build_kinematics: periodic images through wrap, a bad dt ref
       FAIL("a bad dt was accepted");
     } catch (const std::invalid_argument& e) {
       CHECK(std::string(e.what()).find("dt") != std::string::npos);
-      CHECK(std::string(e.what()).find("must be > 0") != std::string::npos);
+      CHECK(std::string(e.what()).find("is out of range (0, inf)") != std::string::npos);
     }
   }
+}
+
+TEST_CASE_TEMPLATE("build_kinematics refuses a non-finite position or coincident centres, naming contact and spheres", T,
+                   float, double) {
+  const T R = T(1e-4), nan = std::numeric_limits<T>::quiet_NaN();
+  // Spheres 0-3 along x, touching; contacts (0, 1), (1, 2), (2, 3).
+  T x[12] = {0, 0, 0, T(2) * R, 0, 0, T(4) * R, 0, 0, T(6) * R, 0, 0};
+  const T zero[12] = {}, radius[4] = {R, R, R, R};
+  const int i[3] = {0, 1, 2}, j[3] = {1, 2, 3};
+  const auto build = [&] {
+    bondlaw::KinematicsArrays<T> k;
+    const bondlaw::SphereArrays<T> spheres{bondlaw::interleaved(static_cast<const T*>(x)), bondlaw::interleaved(zero),
+                                           bondlaw::interleaved(zero), bondlaw::column(radius)};
+    bondlaw::build_kinematics(k, spheres, i, j, 3, T(1e-7));
+    return k;
+  };
+  CHECK(bondlaw::first_invalid_kinematics(build().view(), 0, 3) == 3);
+  x[7] = nan;  // sphere 2's y
+  CHECK_THROWS_WITH_AS(build(), doctest::Contains("contact 1 (spheres 1 and 2) has no finite kinematics"),
+                       std::invalid_argument);
+  x[7] = 0;
+  x[9] = x[6];  // sphere 3 on sphere 2
+  CHECK_THROWS_WITH_AS(build(), doctest::Contains("contact 2 (spheres 2 and 3)"), std::invalid_argument);
+  // The unchecked range form, and the host's check after it.
+  bondlaw::KinematicsArrays<T> k(3);
+  const bondlaw::SphereArrays<T> spheres{bondlaw::interleaved(static_cast<const T*>(x)), bondlaw::interleaved(zero),
+                                         bondlaw::interleaved(zero), bondlaw::column(radius)};
+  bondlaw::build_kinematics_range(k.columns(), spheres, bondlaw::column(i), bondlaw::column(j), 0, 3, T(1e-7));
+  CHECK(bondlaw::first_invalid_kinematics(k.view(), 0, 3) == 2);
+  CHECK(bondlaw::first_invalid_kinematics(k.view(), 0, 2) == 2);
 }
 
 TEST_CASE_TEMPLATE("a bonded chain stepped batched on the host's arrays follows the scalar loop exactly", T, float,

@@ -3,6 +3,7 @@
 
 #include <bondlaw/bondlaw.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "contact_rig.hpp"
@@ -105,4 +106,34 @@ TEST_CASE_TEMPLATE("contact_kinematics: a rigid pair has no contact velocity and
   CHECK(bondlaw::norm(k.contact_velocity) <= 64 * test::eps<T> * speed);
   CHECK(k.relative_angular_velocity == Vec3<T>{});
   CHECK(bondlaw::norm(k.frame_rotation - Omega * dt) <= 64 * test::eps<T> * bondlaw::norm(Omega) * dt);
+}
+
+TEST_CASE_TEMPLATE("checked_contact_kinematics: refuses non-finite input, bad radii and coincident centres, naming them",
+                   T, float, double) {
+  using V = bondlaw::Vec3<T>;
+  const V x1{0, 0, 0}, x2{0, 0, T(2e-4)}, v{T(0.1), 0, 0}, w{0, T(3), 0};
+  const T R = T(1e-4), dt = T(1e-8);
+  const auto same = bondlaw::checked_contact_kinematics(x1, v, w, R, x2, v, w, R, dt);
+  const auto plain = bondlaw::contact_kinematics(x1, v, w, R, x2, v, w, R, dt);
+  CHECK(same.normal == plain.normal);
+  CHECK(same.overlap == plain.overlap);
+  CHECK(same.contact_velocity == plain.contact_velocity);
+  CHECK(same.frame_rotation == plain.frame_rotation);
+  const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(V{nan, 0, 0}, v, w, R, x2, v, w, R, dt),
+                       doctest::Contains("x1 = (nan, 0.000000, 0.000000) is not finite"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, w, R, x2, V{0, inf, 0}, w, R, dt),
+                       doctest::Contains("v2 = "), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, V{nan, 0, 0}, R, x2, v, w, R, dt),
+                       doctest::Contains("w1 = "), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, w, -R, x2, v, w, R, dt),
+                       doctest::Contains("R1 = -0.0001"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, w, R, x2, v, w, nan, dt),
+                       doctest::Contains("R2 = nan is out of range (0, inf)"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, w, R, x2, v, w, R, T(0)),
+                       doctest::Contains("dt = 0"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x2, v, w, R, x2, v, w, R, dt),
+                       doctest::Contains("coincide"), std::invalid_argument);
+  // The unchecked per-step form gives NaN there, silently: what the checked one is for.
+  CHECK(std::isnan(bondlaw::contact_kinematics(x2, v, w, R, x2, v, w, R, dt).normal.x));
 }

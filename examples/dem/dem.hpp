@@ -20,7 +20,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -216,7 +219,20 @@ class Simulation {
       contacts.set_state(c, law_.form_bond(state(c), bonds.back(), -gap));
       volume_of_bonds += bondlaw::bond_volume(Db, Hb, 2 * bondlaw::harmonic_mean_radius(a.radius, b.radius));
     }
+    warn_unresolved_openings();
     return volume_of_bonds;
+  }
+
+  // Warns (standard error) where the stiffest bond's breaking opening is
+  // below what the coordinates resolve (bondlaw::breaking_opening_warning).
+  void warn_unresolved_openings() const {
+    double opening = std::numeric_limits<double>::infinity(), coordinate = 0;
+    for (const Law::Bond& b : bonds) opening = std::min(opening, bondlaw::tensile_breaking_opening(b));
+    for (const Sphere& sp : spheres)
+      coordinate = std::max({coordinate, std::abs(sp.x.x), std::abs(sp.x.y), std::abs(sp.x.z)});
+    if (bonds.empty()) return;
+    const std::string warning = bondlaw::breaking_opening_warning(opening, coordinate);
+    if (!warning.empty()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   }
 
   // Contact c's state (of pairs[c]).

@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "config.hpp"
@@ -168,6 +169,40 @@ BondConstants<T, F> make_bond_constants(T R1, T R2, T Db, T Hb, const ParticlePa
   if constexpr (F.twisting) b.twisting_stiffness = Kt;
   detail::require_representable(b, particle.values(), R1, R2, Db, Hb);
   return b;
+}
+
+// The normal opening from formation at which an intact bond breaks in pure
+// tension: Eq. 13's tension mode, Fn,b = Kn,b (un - un,ref) = -Rnt (Eq. 9b;
+// Kn,b the series spring for a serial bond) [m].
+template <class T, Features F>
+BONDLAW_HOST_DEVICE inline T tensile_breaking_opening(const BondConstants<T, F>& b) noexcept {
+  return b.strength.Rnt / b.normal_stiffness;
+}
+
+// The spacing of T's values at `coordinate` (one ulp of the positions a host
+// stores): the finest opening its coordinates there can resolve [m].
+template <class T>
+T coordinate_resolution(T coordinate) noexcept {
+  const T x = std::abs(coordinate);
+  return std::nextafter(x, std::numeric_limits<T>::infinity()) - x;
+}
+
+// A warning (empty: none) where a bond's breaking opening is within 1000 ulps
+// of what coordinates of magnitude `coordinate` resolve in T: the opening is
+// then the difference of two nearly equal positions and breaks the bond on
+// round-off (float: ~1e-10 m at 1 mm, against 3e-14 m for Eb/Ep = 1e6).
+template <class T>
+std::string breaking_opening_warning(T opening, T coordinate) {
+  const T resolution = coordinate_resolution(coordinate);
+  if (opening >= T(1000) * resolution) return {};
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "the smallest bond breaking opening (Rnt/Kn,b) " << opening << " m is within 1000 ulps of what the "
+      << (sizeof(T) == sizeof(float) ? "float" : sizeof(T) == sizeof(double) ? "double" : "long double")
+      << " coordinates resolve at |x| = " << coordinate << " m (" << resolution << " m a ulp): bonds may break on "
+      << "round-off; use " << (sizeof(T) < sizeof(double) ? "double" : "a higher precision")
+      << ", coordinates closer to 0, or softer bonds";
+  return msg.str();
 }
 
 // The loads of the bond springs (Table 2, or the series springs) after this

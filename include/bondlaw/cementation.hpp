@@ -110,8 +110,18 @@ inline bool pair_is_defect(std::uint64_t seed, std::uint64_t sphere1, std::uint6
   return defects > 0 && detail::unit_interval(detail::mix64(detail::pair_stream(seed, sphere1, sphere2, 1))) < defects;
 }
 
+// Section 3 for one pair. Throws std::invalid_argument for a radius not in
+// (0, inf), a gap not finite, or a gap of -(R1 + R2) or less (centres that
+// coincide: no pair), naming the pair's ids.
 template <class T>
-BondSite<T> cement_pair(const CementationParameters<T>& c, const CandidatePair<T>& p) noexcept {
+BondSite<T> cement_pair(const CementationParameters<T>& c, const CandidatePair<T>& p) {
+  if (!(std::isfinite(p.radius1) && p.radius1 > T(0) && std::isfinite(p.radius2) && p.radius2 > T(0) &&
+        std::isfinite(p.gap) && p.gap > -(p.radius1 + p.radius2)))
+    throw std::invalid_argument(
+        "bondlaw: cement_pair: spheres " + std::to_string(p.sphere1) + " and " + std::to_string(p.sphere2) +
+        ": radii " + detail::shortest_text(p.radius1) + ", " + detail::shortest_text(p.radius2) + " and gap " +
+        detail::shortest_text(p.gap) +
+        ": the radii must be in (0, inf) and the gap finite and above -(R1 + R2) (the centres apart)");
   const auto& v = c.values();
   BondSite<T> site;
   site.beta_b = v.beta_0 + v.w * T(pair_standard_normal(v.seed, p.sphere1, p.sphere2)) / T(3);  // Eq. 16

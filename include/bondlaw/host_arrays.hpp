@@ -11,6 +11,7 @@
 // sphere_loads do for one contact, bit for bit.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -187,7 +188,8 @@ BONDLAW_INLINE void put(T (&columns)[3][KinematicsGather<T>::size], std::size_t 
 // The kinematics of contacts [first, last) only, into columns the caller
 // sized (KinematicsArrays::columns(); dt is the caller's to set): for a host
 // that splits its contacts among threads. What build_kinematics does for
-// those contacts, bit for bit.
+// those contacts, bit for bit, unchecked (first_invalid_kinematics below is
+// the host's check).
 template <class T, class Index, class Wrap = NoWrap>
 void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<T>& spheres,
                             StridedScalars<const Index> sphere1, StridedScalars<const Index> sphere2, std::size_t first,
@@ -213,18 +215,52 @@ void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<
   }
 }
 
+// The first of contacts [first, last) whose kinematics are not finite (a
+// non-finite position, velocity or radius, or coincident centres: no
+// normal), or `last`: a host's check after build_kinematics_range.
+template <class T>
+std::size_t first_invalid_kinematics(const KinematicsView<T>& k, std::size_t first, std::size_t last) noexcept {
+  const auto finite = [&](std::size_t c) {
+    const T sum = k.normal[0][c] + k.normal[1][c] + k.normal[2][c] + k.overlap[c] + k.contact_velocity[0][c] +
+                  k.contact_velocity[1][c] + k.contact_velocity[2][c] + k.frame_rotation[0][c] +
+                  k.frame_rotation[1][c] + k.frame_rotation[2][c];
+    return sum - sum == T(0);  // false for inf and NaN
+  };
+  constexpr std::size_t block = 256;
+  for (std::size_t start = first; start < last; start += block) {  // a vectorized test per block, then the search
+    const std::size_t end = last - start < block ? last : start + block;
+    bool all = true;
+    for (std::size_t c = start; c < end; ++c) all &= finite(c);
+    if (all) continue;
+    for (std::size_t c = start; c < end; ++c)
+      if (!finite(c)) return c;
+  }
+  return last;
+}
+
 // The kinematics of contacts [0, count) between spheres sphere1[c] and
 // sphere2[c], into `out` (resized to count; its dt set to this step's dt).
 // `wrap(c, x1, x2)` returns where sphere 2's image in contact with sphere 1
 // is (periodic boundaries: x2 plus the host's image shift; by default x2).
+// Throws std::invalid_argument for a dt not in (0, inf) and for a contact
+// whose kinematics are not finite (naming it and its spheres: a non-finite
+// position, velocity or radius, or coincident centres), before any step
+// reads them (a state stepped with NaN stays NaN).
 template <class T, class Index, class Wrap = NoWrap>
 void build_kinematics(KinematicsArrays<T>& out, const SphereArrays<T>& spheres, StridedScalars<const Index> sphere1,
                       StridedScalars<const Index> sphere2, std::size_t count, T dt, Wrap&& wrap = Wrap{}) {
-  if (!(dt > T(0)))
-    throw std::invalid_argument("build_kinematics: dt = " + std::to_string(double(dt)) + " s, must be > 0");
+  if (!(dt > T(0)) || !std::isfinite(dt))
+    throw std::invalid_argument("build_kinematics: dt = " + std::to_string(double(dt)) +
+                                " s is out of range (0, inf)");
   if (out.size() != count) out.resize(count);
   out.dt = dt;
   build_kinematics_range(out.columns(), spheres, sphere1, sphere2, 0, count, dt, std::forward<Wrap>(wrap));
+  const std::size_t bad = first_invalid_kinematics(out.view(), 0, count);
+  if (bad < count)
+    throw std::invalid_argument("build_kinematics: contact " + std::to_string(bad) + " (spheres " +
+                                std::to_string(sphere1[bad]) + " and " + std::to_string(sphere2[bad]) +
+                                ") has no finite kinematics: a position, velocity or radius is not finite, or the "
+                                "centres coincide");
 }
 
 // The same with plain index arrays (int, std::uint32_t, std::size_t, ...).

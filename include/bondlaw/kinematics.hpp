@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "config.hpp"
 #include "vec3.hpp"
@@ -82,6 +84,70 @@ BONDLAW_HOST_DEVICE inline ContactKinematics<T> contact_kinematics(const Vec3<T>
                                                                    const Vec3<T>& v2, const Vec3<T>& w2, T R2,
                                                                    T dt) noexcept {
   return relative_contact_kinematics(x2 - x1, v2 - v1, w1, R1, w2, R2, dt);
+}
+
+namespace detail {
+// (Messages built by appending: GCC 12's false -Wrestrict on "x" + std::string, its PR 105329.)
+[[noreturn]] inline void invalid_spheres(const std::string& what) {
+  std::string message = "bondlaw: contact_kinematics: ";
+  message += what;
+  throw std::invalid_argument(message);
+}
+inline std::string vector_text(double x, double y, double z) {
+  std::string text = "(";
+  text += std::to_string(x);
+  text += ", ";
+  text += std::to_string(y);
+  text += ", ";
+  text += std::to_string(z);
+  text += ")";
+  return text;
+}
+}  // namespace detail
+
+// contact_kinematics for a host's own input, checked (the per-step form
+// above is not: NaN in, NaN state out, from then on): throws
+// std::invalid_argument naming a non-finite position, velocity or angular
+// velocity, a radius not in (0, inf), a dt not in (0, inf), or centres that
+// coincide (no normal).
+template <class T>
+ContactKinematics<T> checked_contact_kinematics(const Vec3<T>& x1, const Vec3<T>& v1, const Vec3<T>& w1, T R1,
+                                                const Vec3<T>& x2, const Vec3<T>& v2, const Vec3<T>& w2, T R2, T dt) {
+  const struct {
+    const char* name;
+    const Vec3<T>& v;
+  } vectors[] = {{"x1", x1}, {"v1", v1}, {"w1", w1}, {"x2", x2}, {"v2", v2}, {"w2", w2}};
+  for (const auto& [name, v] : vectors)
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) {
+      std::string what = name;
+      what += " = ";
+      what += detail::vector_text(double(v.x), double(v.y), double(v.z));
+      what += " is not finite";
+      detail::invalid_spheres(what);
+    }
+  const struct {
+    const char* name;
+    T value;
+  } scalars[] = {{"R1", R1}, {"R2", R2}, {"dt", dt}};
+  for (const auto& [name, value] : scalars)
+    if (!(std::isfinite(value) && value > T(0))) {
+      std::string what = name;
+      what += " = ";
+      what += std::to_string(double(value));
+      what += " is out of range (0, inf)";
+      detail::invalid_spheres(what);
+    }
+  const ContactKinematics<T> k = contact_kinematics(x1, v1, w1, R1, x2, v2, w2, R2, dt);
+  if (!(std::isfinite(k.normal.x) && std::isfinite(k.normal.y) && std::isfinite(k.normal.z) &&
+        std::isfinite(k.overlap))) {
+    std::string what = "the centres x1 = ";
+    what += detail::vector_text(double(x1.x), double(x1.y), double(x1.z));
+    what += " and x2 = ";
+    what += detail::vector_text(double(x2.x), double(x2.y), double(x2.z));
+    what += " coincide (or are too close for a normal in this precision)";
+    detail::invalid_spheres(what);
+  }
+  return k;
 }
 
 template <class T>

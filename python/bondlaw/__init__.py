@@ -173,7 +173,9 @@ def Kinematics(dtype=_np.float64):
 
 def contact_kinematics(x1, v1, w1, R1, x2, v2, w2, R2, dt, dtype=_np.float64):
     """One contact's kinematics from its two spheres' positions, velocities,
-    angular velocities and radii (kinematics.hpp)."""
+    angular velocities and radii (kinematics.hpp). Raises ValueError, naming
+    the argument, for a non-finite position or velocity, a radius or dt not
+    in (0, inf), and centres that coincide (no normal)."""
     return getattr(_core, "contact_kinematics" + _suffix(dtype))(x1, v1, w1, R1, x2, v2, w2, R2, dt)
 
 

@@ -264,3 +264,27 @@ def test_bytes_outside_their_range_are_refused_naming_column_and_row():
     assert np.array_equal(contacts.state.bond_shear_force, before) and not loads.force.any()
     law.step_batch(contacts, k, loads)
     assert contacts.state.bond_shear_force[0].all()
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_contact_kinematics_refuses_non_finite_input_and_coincident_centres(dtype):
+    zero, at = [0, 0, 0], [0, 0, 2e-4]
+    k = bondlaw.contact_kinematics(zero, zero, zero, 1e-4, at, zero, zero, 1e-4, 1e-8, dtype=dtype)
+    assert k.overlap == pytest.approx(0, abs=1e-9)
+    with pytest.raises(ValueError, match="x1 = .nan"):
+        bondlaw.contact_kinematics([np.nan, 0, 0], zero, zero, 1e-4, at, zero, zero, 1e-4, 1e-8, dtype=dtype)
+    with pytest.raises(ValueError, match="coincide"):
+        bondlaw.contact_kinematics(at, zero, zero, 1e-4, at, zero, zero, 1e-4, 1e-8, dtype=dtype)
+    with pytest.raises(ValueError, match=r"R2 = -0.0001\d* is out of range \(0, inf\)"):
+        bondlaw.contact_kinematics(zero, zero, zero, 1e-4, at, zero, zero, -1e-4, 1e-8, dtype=dtype)
+
+
+def test_cement_pairs_refuses_a_nan_gap_and_coincident_centres():
+    ids = np.array([0, 1]), np.array([1, 2])
+    radii = np.array([1e-4, 1e-4])
+    with pytest.raises(ValueError, match="spheres 1 and 2: radii"):
+        bondlaw.cement_pairs(*ids, radii, radii, np.array([0.0, np.nan]))
+    with pytest.raises(ValueError, match="the centres apart"):
+        bondlaw.cement_pairs(*ids, radii, radii, np.array([0.0, -2e-4]))
+    with pytest.raises(ValueError, match="radii -0.0001"):
+        bondlaw.cement_pairs(*ids, -radii, -radii, np.array([0.0, 0.0]), m0=0)

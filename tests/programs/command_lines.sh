@@ -97,6 +97,13 @@ expect 1 "--contents 0.04: bondlaw: bond content 0.0004 cannot be reached" -- \
 [ -e unreachable/triaxial_0pct.csv ] || [ -e unreachable/triaxial_0pct.csv.partial ] &&
   fail "--contents 0,0.04: the uncemented test ran before the unreachable content was refused"
 
+# Bonds so stiff that their breaking opening is below what the coordinates resolve: a warning with both numbers.
+expect 0 "warning: the smallest bond breaking opening \(Rnt/Kn,b\) [0-9.e-]+ m is within 1000 ulps of what the double \
+coordinates resolve at \|x\| = [0-9.e-]+ m" -- "$triaxial" --spheres 20 --contents 1 --shear-steps 1 --eb-over-ep 1e9 \
+  --out stiff_bonds
+out=$("$triaxial" --spheres 20 --contents 1 --shear-steps 1 --out plain_bonds 2>&1)
+grep -q "warning" <<<"$out" && fail "the paper's bonds were warned of: $(grep warning <<<"$out")"
+
 # SIGTERM or SIGINT in the shear stage: a message, status 128 + signal, and nothing that looks complete (the
 # test in progress left as *.partial, no summary.csv).
 for signal in TERM INT; do
