@@ -49,9 +49,9 @@ agrees() {
            name, b[1] / 1e3, a[1] / 1e3, 100 * dp, b[2] / 1e6, a[2] / 1e6, 100 * dk
     exit !(a[1] > 0 && a[2] > 0 && dp * dp < 0.01 && dk * dk < 0.0225) }'
 }
-check agrees uncemented ref/triaxial_0.csv uncemented/triaxial.txt
-check agrees cemented ref/triaxial_30.csv cemented/triaxial.txt
-check agrees "cemented, 2 ranks" ref/triaxial_30.csv cemented_2ranks/triaxial.txt
+check agrees uncemented ref/triaxial_0pct.csv uncemented/triaxial.txt
+check agrees cemented ref/triaxial_3pct.csv cemented/triaxial.txt
+check agrees "cemented, 2 ranks" ref/triaxial_3pct.csv cemented_2ranks/triaxial.txt
 
 # ordered: the cemented peak above the uncemented one, in LAMMPS as in the reference.
 ordered() {
