@@ -796,6 +796,29 @@ void BondBondlaw::check_time_step() {
     utils::logmesg(lmp, text + "\n");
 }
 
+// At a run's setup: a warning where the smallest intact bond's breaking
+// opening (Rnt/Kn,b) is within 1000 ulps of what the atoms' coordinates
+// resolve (bondlaw::breaking_opening_warning; doubles, the largest |x|).
+// Collective; once per run.
+void BondBondlaw::check_breaking_openings() {
+  const bondlaw::ContactView<double, features> view = bonds_.view();
+  double local[2] = {std::numeric_limits<double>::infinity(), 0};  // smallest opening, largest |coordinate|
+  for (int n = 0; n < neighbor->nbondlist; ++n) {
+    const int type = neighbor->bondlist[n][2];
+    if (type <= 0 || coefficients_[std::size_t(type)].post_failure) continue;
+    if (view.state(std::size_t(n)).bond == bondlaw::BondKind::none) continue;
+    local[0] = std::min(local[0], bondlaw::tensile_breaking_opening(view.bond(std::size_t(n))));
+  }
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int c = 0; c < 3; ++c) local[1] = std::max(local[1], std::abs(atom->x[i][c]));
+  double opening = 0, coordinate = 0;
+  MPI_Allreduce(&local[0], &opening, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&local[1], &coordinate, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0 || !std::isfinite(opening)) return;
+  const std::string warning = bondlaw::breaking_opening_warning(opening, coordinate);
+  if (!warning.empty()) error->warning(FLERR, "bond_style bondlaw: " + warning);
+}
+
 // Built for the baseline target, GCC notes that 32-byte vectors passed by
 // value have another ABI without AVX: these helpers have internal linkage
 // and are inlined, no ABI is involved.
@@ -1046,6 +1069,7 @@ void BondBondlaw::compute(int eflag, int vflag) {
   if (update->setupflag) {
     compute_setup();
     check_time_step();
+    check_breaking_openings();
     return;
   }
   const int nbondlist = neighbor->nbondlist;

@@ -151,6 +151,7 @@ class BondBondlaw : public Bond {
   void load_bonds();
   void compute_setup();
   void check_time_step();
+  void check_breaking_openings();
   void step_block(int start, int count, double dt);
   void add_loads(int count, const int *sphere1, const int *sphere2, const double *const (&force2)[3],
                  const double *const (&torque1)[3], const double *const (&torque2)[3]);

@@ -47,6 +47,16 @@ case_() {
 
 deck good "events good/events.txt flush 1" "$coeff"
 check lmp good 1 good.in
+check bash -c "! grep -q 'breaking opening' good/log.lammps"
+
+# Bonds so stiff that their breaking opening (Rnt/Kn,b) is below what the coordinates resolve: a warning with both
+# numbers at setup, on 1 and 2 ranks.
+deck stiff "" "1 3.5e18 0.2 8e7 7e6 0.29"
+for ranks in 1 2; do
+  check lmp stiff_$ranks $ranks stiff.in
+  check grep -qE "WARNING: bond_style bondlaw: the smallest bond breaking opening \(Rnt/Kn,b\) [0-9.e-]+ m is \
+within 1000 ulps of what the double coordinates resolve at \|x\| = 0.0002 m" stiff_$ranks/log.lammps
+done
 
 case_ flush_zero "bond_style bondlaw: flush = 0 is out of range; valid range: \[1, 1000000000\]" "flush 0"
 case_ flush_negative "bond_style bondlaw: flush = -5 is out of range" "flush -5"
