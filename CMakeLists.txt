@@ -111,6 +111,10 @@ option(BONDLAW_BUILD_PYTHON "Build the Python module bondlaw (pybind11, numpy) w
 if(BONDLAW_BUILD_PYTHON AND NOT BONDLAW_SANITIZE)
   add_subdirectory(python)
 endif()
+# The example programs the Python package calls, installed inside it (bondlaw/programs).
+if(TARGET bondlaw_python_core AND TARGET cemented_triaxial AND TARGET bonded_pair)
+  install(TARGETS cemented_triaxial bonded_pair RUNTIME DESTINATION ${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw/programs)
+endif()
 # The programs' command lines and outputs as a user meets them (after every
 # subdirectory: make_sample comes with the LAMMPS integration).
 if(BONDLAW_BUILD_TESTS AND BONDLAW_BUILD_EXAMPLES)

@@ -51,12 +51,16 @@ file(GENERATE OUTPUT ${package_dir}/_paths.py CONTENT "examples_dir = \"${bondla
 add_custom_target(bondlaw_python ALL DEPENDS ${bondlaw_python_copies})
 add_dependencies(bondlaw_python_core bondlaw_python)
 
-# Debian: /usr/local/lib/python3.X/dist-packages for the default prefix, on Debian's sys.path.
+# Debian: /usr/local/lib/python3.X/dist-packages for the default prefix, on Debian's sys.path
+# (scripts/python.sh gives the chosen interpreter's site-packages, an absolute path).
 set(BONDLAW_PYTHON_INSTALL_DIR "lib/python3.${Python_VERSION_MINOR}/dist-packages" CACHE STRING
-    "Where cmake --install puts the bondlaw package, relative to the prefix")
+    "Where cmake --install puts the bondlaw package, relative to the prefix or absolute")
 install(TARGETS bondlaw_python_core LIBRARY DESTINATION ${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw)
 install(FILES ${bondlaw_python_sources} DESTINATION ${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw)
-install(CODE "file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw/_paths.py\" \"examples_dir = \\\"\\\"\\n\")")
+# The installed package finds the example programs beside it (bondlaw/programs), not in a build tree.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/installed_paths.py CONTENT "examples_dir = \"\"\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/installed_paths.py DESTINATION ${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw
+        RENAME _paths.py)
 
 if(BONDLAW_BUILD_TESTS)
   add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)

@@ -43,4 +43,15 @@ run clang "" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DBONDLAW_B
 # sets of test_batch run here).
 run sanitizers "-LE slow" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBONDLAW_SANITIZE=ON \
     -DBONDLAW_BUILD_BENCHMARKS=OFF -DBONDLAW_TEST_ALL_FEATURE_SETS=OFF
+# The Python setup as a user runs it (scripts/python.sh: the interpreter it
+# picks, the package and its programs installed), then a driver called from
+# outside the source tree with that interpreter.
+echo "=== the Python setup and a driver, as a user runs them ==="
+bash scripts/python.sh "$root/python-setup"
+python=$(cat "$root/python-setup/python_interpreter")
+(cd /tmp && "$python" -c "
+import bondlaw.examples as e
+r = e.triaxial(spheres=20, contents=[0, 1], shear_steps=20, progress=False)
+assert set(r) == {'log', 0.0, 1.0}, set(r)
+print('driver ran with', e.program('cemented_triaxial'))")
 echo "all test configurations passed"

@@ -104,6 +104,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
   endif()
 endif()
 
+# The README's C++ snippet, compiled and run as it stands.
+add_test(NAME readme_snippet COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/programs/readme_snippet.sh ${CMAKE_CXX_COMPILER}
+                                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/readme_snippet)
 # A consumer project builds against the installed package (find_package).
 if(NOT BONDLAW_SANITIZE)
   add_test(NAME install_and_consume

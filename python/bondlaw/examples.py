@@ -2,8 +2,9 @@
 
 The programs are the C++ examples (examples/*.cpp) built with the project;
 they are found in $BONDLAW_EXAMPLES_DIR, else the build tree this package
-came from, else on PATH. Long runs show a progress bar (tqdm, if installed);
-Ctrl-C stops the program and raises KeyboardInterrupt."""
+came from, else the installed package's programs/ directory, else on PATH.
+Long runs show a progress bar (tqdm, if installed); Ctrl-C stops the program
+and raises KeyboardInterrupt."""
 
 import csv
 import os
@@ -21,14 +22,18 @@ except ImportError:  # an installed package without a build tree
 
 
 def program(name):
-    """The path of example program `name`."""
-    for directory in (os.environ.get("BONDLAW_EXAMPLES_DIR"), getattr(_paths, "examples_dir", "")):
+    """The path of example program `name`: in $BONDLAW_EXAMPLES_DIR, the
+    build tree this package came from, the installed package's programs/
+    (scripts/python.sh puts them there), or on PATH."""
+    installed = os.path.join(os.path.dirname(os.path.abspath(__file__)), "programs")
+    for directory in (os.environ.get("BONDLAW_EXAMPLES_DIR"), getattr(_paths, "examples_dir", ""), installed):
         if directory and os.access(os.path.join(directory, name), os.X_OK):
             return os.path.join(directory, name)
     found = shutil.which(name)
     if not found:
-        raise FileNotFoundError(f"bondlaw.examples: program {name} not found: build the examples "
-                                "(cmake -DBONDLAW_BUILD_EXAMPLES=ON) and set BONDLAW_EXAMPLES_DIR")
+        raise FileNotFoundError(f"bondlaw.examples: program {name} not found: run scripts/python.sh (it installs "
+                                "them with the package), or build the examples (cmake -DBONDLAW_BUILD_EXAMPLES=ON) "
+                                "and set BONDLAW_EXAMPLES_DIR")
     return found
 
 
