@@ -155,3 +155,14 @@ if(BONDLAW_BUILD_CUDA_TEST AND NOT BONDLAW_SANITIZE)
     message(STATUS "bondlaw: nvcc not found, CUDA compile test skipped")
   endif()
 endif()
+
+# docs/reference.md: generated from the headers (python3, standard library
+# only) and current; its examples compiled with warnings as errors and run.
+add_test(NAME reference_current COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/programs/reference_current.sh
+                                        ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reference_current)
+foreach(example IN ITEMS scalar_step batch_step host_arrays checkpoint cementation)
+  add_executable(reference_example_${example} programs/reference/${example}.cpp)
+  target_link_libraries(reference_example_${example} PRIVATE bondlaw::bondlaw bondlaw_project_flags)
+  target_compile_options(reference_example_${example} PRIVATE -Werror)
+  add_test(NAME reference_example_${example} COMMAND reference_example_${example})
+endforeach()
