@@ -120,6 +120,37 @@ std::string layout_tag() {
   return tag;
 }
 
+// One contact as the fields of a text checkpoint's line, "contact s1 s2 ...
+// | b1 b2 ..." (the bond constants only where the features keep bonds), no
+// newline: the state fields, then the constants, in table order, kinds and
+// flags as integers, numbers at max_digits10 (read back bit for bit).
+// Hosts whose files add columns of their own (the LAMMPS state file: atom
+// IDs) write and read a contact's fields with this and read_text_contact.
+template <class T, Features F>
+void write_text_contact(std::ostream& out, const ContactState<T, F>& state, const BondConstants<T, F>& bond) {
+  char buffer[64];
+  const auto number = [&](auto v) {
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general,
+                                 std::numeric_limits<decltype(v)>::max_digits10);
+    out << ' ';
+    out.write(buffer, r.ptr - buffer);
+  };
+  const auto write_field = [&](const char*, auto& v) {
+    using V = std::remove_cvref_t<decltype(v)>;
+    if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
+    else if constexpr (std::is_same_v<V, bool>) out << ' ' << (v ? 1 : 0);
+    else detail::for_each_number<T>(number, v);
+  };
+  ContactState<T, F> s = state;
+  out << "contact";
+  for_each_state_field(write_field, s);
+  if constexpr (F.bonds) {
+    BondConstants<T, F> b = bond;
+    out << " |";
+    for_each_bond_field(write_field, b);
+  }
+}
+
 template <class T, Features F>
 void save_contacts(std::ostream& out, const ContactArrays<T, F>& contacts,
                    CheckpointFormat format = CheckpointFormat::binary) {
@@ -133,29 +164,10 @@ void save_contacts(std::ostream& out, const ContactArrays<T, F>& contacts,
         [&](const std::uint8_t* c) { out.write(reinterpret_cast<const char*>(c), std::streamsize(n)); });
     detail::check_written(out, "the columns");
   } else {
-    char buffer[64];
-    const auto number = [&](auto v) {
-      const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general,
-                                   std::numeric_limits<decltype(v)>::max_digits10);
-      out << ' ';
-      out.write(buffer, r.ptr - buffer);
-    };
-    // One field of a state or of bond constants: a kind or flag as an integer, numbers at full precision.
-    const auto write_field = [&](const char*, auto& v) {
-      using V = std::remove_cvref_t<decltype(v)>;
-      if constexpr (std::is_same_v<V, BondKind>) out << ' ' << int(v);
-      else if constexpr (std::is_same_v<V, bool>) out << ' ' << (v ? 1 : 0);
-      else detail::for_each_number<T>(number, v);
-    };
     for (std::size_t i = 0; i < n; ++i) {
-      ContactState<T, F> s = contacts.state(i);
-      out << "contact";
-      for_each_state_field(write_field, s);
-      if constexpr (F.bonds) {
-        BondConstants<T, F> b = contacts.bond(i);
-        out << " |";
-        for_each_bond_field(write_field, b);
-      }
+      const ContactState<T, F> s = contacts.state(i);
+      if constexpr (F.bonds) write_text_contact<T, F>(out, s, contacts.bond(i));
+      else write_text_contact<T, F>(out, s, BondConstants<T, F>{});
       out << '\n';
       detail::check_written(out, "a contact");
     }
@@ -187,7 +199,7 @@ inline std::optional<std::uintmax_t> bytes_left(std::istream& in) {
 // What a loaded contact's numbers may be: finite (a step from a non-finite
 // state never recovers), and the bond constants not negative (stiffnesses,
 // strengths, their inverses, a radius). `where` names the line (text) or
-// the contact (binary).
+// the contact (binary), e.g. "checkpoint line 3".
 template <class T, Features F>
 void check_loaded_numbers(const ContactState<T, F>& s, const BondConstants<T, F>* b, const std::string& where) {
   const auto check = [&](bool non_negative) {
@@ -200,7 +212,7 @@ void check_loaded_numbers(const ContactState<T, F>& s, const BondConstants<T, F>
               if (std::isfinite(x) && !(non_negative && x < T(0))) return;
               char buffer[64];
               const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
-              throw std::invalid_argument("checkpoint " + where + ": field " + name + " = " +
+              throw std::invalid_argument(where + ": field " + name + " = " +
                                           std::string(buffer, r.ptr) + " is out of range " +
                                           (non_negative ? "[0, inf), finite" : "(-inf, inf), finite"));
             },
@@ -281,13 +293,66 @@ ContactArrays<T, F> read_binary_columns(std::istream& in, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     if constexpr (F.bonds) {
       const BondConstants<T, F> b = loaded.bond(i);
-      check_loaded_numbers<T, F>(loaded.state(i), &b, "contact " + std::to_string(i));
+      check_loaded_numbers<T, F>(loaded.state(i), &b, "checkpoint contact " + std::to_string(i));
     } else {
-      check_loaded_numbers<T, F>(loaded.state(i), nullptr, "contact " + std::to_string(i));
+      check_loaded_numbers<T, F>(loaded.state(i), nullptr, "checkpoint contact " + std::to_string(i));
     }
   }
   return loaded;
 }
+
+}  // namespace detail
+
+// One contact from the fields write_text_contact writes: `line` from
+// "contact" to its end. Every field is read whole and checked as a loaded
+// checkpoint's (finite numbers, bond constants not negative, kinds and flags
+// in range); a bad field throws std::invalid_argument "WHERE: field NAME:
+// ...", `where` naming the line ("checkpoint line 3").
+template <class T, Features F>
+void read_text_contact(std::string_view line, const std::string& where, ContactState<T, F>& s,
+                       BondConstants<T, F>& b) {
+  const char* p = line.data();
+  const char* end = line.data() + line.size();
+  const auto fail = [&](const std::string& what) { throw std::invalid_argument(where + ": " + what); };
+  const auto word = [&]() -> std::string_view {
+    while (p < end && *p == ' ') ++p;
+    const char* start = p;
+    while (p < end && *p != ' ') ++p;
+    return {start, std::size_t(p - start)};
+  };
+  if (word() != "contact") fail("expected 'contact'");
+  const auto number = [&](const char* name, auto& v) {
+    const std::string_view w = word();
+    const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size())
+      fail(std::string("field ") + name + ": expected a number, got '" + std::string(w) + "'");
+  };
+  const auto small = [&](const char* name, int limit) {
+    int v = -1;
+    number(name, v);
+    if (v < 0 || v > limit)
+      fail(std::string("field ") + name + " = " + std::to_string(v) + " is out of range [0, " + std::to_string(limit) +
+           "]");
+    return v;
+  };
+  const auto read_field = [&](const char* name, auto& v) {
+    using V = std::remove_cvref_t<decltype(v)>;
+    if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
+    else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
+    else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
+  };
+  s = {};
+  b = {};
+  for_each_state_field(read_field, s);
+  if constexpr (F.bonds) {
+    if (word() != "|") fail("expected '|' before the bond constants");
+    for_each_bond_field(read_field, b);
+  }
+  if (!word().empty()) fail("more values than the layout has");
+  detail::check_loaded_numbers<T, F>(s, F.bonds ? &b : nullptr, where);
+}
+
+namespace detail {
 
 // The text lines of `n` contacts, appended one by one (memory grows with the
 // lines present, not with the count the header claims).
@@ -299,44 +364,9 @@ ContactArrays<T, F> read_text_contacts(std::istream& in, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t line_number = i + 3;
     if (!std::getline(in, line)) malformed(line_number, "missing, " + std::to_string(n) + " contacts expected");
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    const auto word = [&]() -> std::string_view {
-      while (p < end && *p == ' ') ++p;
-      const char* start = p;
-      while (p < end && *p != ' ') ++p;
-      return {start, std::size_t(p - start)};
-    };
-    if (word() != "contact") malformed(line_number, "expected 'contact'");
-    const auto number = [&](const char* name, auto& v) {
-      const std::string_view w = word();
-      const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
-      if (w.empty() || r.ec != std::errc() || r.ptr != w.data() + w.size())
-        malformed(line_number, std::string("field ") + name + ": expected a number, got '" + std::string(w) + "'");
-    };
-    const auto small = [&](const char* name, int limit) {
-      int v = -1;
-      number(name, v);
-      if (v < 0 || v > limit)
-        malformed(line_number, std::string("field ") + name + " = " + std::to_string(v) + " is out of range [0, " +
-                                   std::to_string(limit) + "]");
-      return v;
-    };
-    const auto read_field = [&](const char* name, auto& v) {
-      using V = std::remove_cvref_t<decltype(v)>;
-      if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
-      else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
-      else for_each_number<T>([&](T& x) { number(name, x); }, v);
-    };
     ContactState<T, F> s{};
-    for_each_state_field(read_field, s);
     BondConstants<T, F> b{};
-    if constexpr (F.bonds) {
-      if (word() != "|") malformed(line_number, "expected '|' before the bond constants");
-      for_each_bond_field(read_field, b);
-    }
-    if (!word().empty()) malformed(line_number, "more values than the layout has");
-    check_loaded_numbers<T, F>(s, F.bonds ? &b : nullptr, "line " + std::to_string(line_number));
+    read_text_contact<T, F>(line, "checkpoint line " + std::to_string(line_number), s, b);
     if constexpr (F.bonds) loaded.push_back(s, b);
     else loaded.push_back(s);
   }

@@ -9,7 +9,8 @@ if(NOT LAMMPS_FOUND OR NOT MPI_FOUND)
 endif()
 find_program(BONDLAW_MPIEXEC NAMES mpirun mpiexec)
 
-add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp deck_bondlaw.cpp fix_bondlaw.cpp)
+add_executable(lmp_bondlaw lmp_bondlaw.cpp bond_bondlaw.cpp cement_bondlaw.cpp deck_bondlaw.cpp fix_bondlaw.cpp
+                           state_bondlaw.cpp)
 # LAMMPS's headers are not -Wpedantic/-Wshadow clean: they come in as system headers.
 target_link_libraries(lmp_bondlaw PRIVATE bondlaw::bondlaw LAMMPS::lammps MPI::MPI_CXX)
 target_compile_options(lmp_bondlaw PRIVATE -Wall -Wextra $<$<BOOL:${BONDLAW_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -39,6 +40,9 @@ endif()
 # bondlaw/cement computes gaps and bond contents as the reference integrator
 # does, to the last bit (the same bonds and Db as make_sample): no FMA contraction.
 set_source_files_properties(cement_bondlaw.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# The state file's converter to the library's checkpoint and back (tools/, no LAMMPS).
+bondlaw_program(lammps_state ${PROJECT_SOURCE_DIR}/tools/lammps_state.cpp)
 
 # The sample generator uses only the library and the reference integrator.
 find_package(OpenMP COMPONENTS CXX)
@@ -86,7 +90,18 @@ if(BONDLAW_BUILD_TESTS)
                          $<TARGET_FILE:cemented_triaxial> ${deck_dir}/in.cemented_triaxial ${BONDLAW_MPIEXEC}
                          ${CMAKE_CURRENT_BINARY_DIR}/test_triaxial_${name})
       endforeach()
+      # Continued from a data file and its state file, against a restart file.
+      add_test(NAME lammps_state_triaxial
+               COMMAND bash ${deck_dir}/tests/state_triaxial.sh $<TARGET_FILE:lmp_bondlaw>
+                       $<TARGET_FILE:cemented_triaxial> ${deck_dir}/in.cemented_triaxial ${BONDLAW_MPIEXEC}
+                       ${CMAKE_CURRENT_BINARY_DIR}/test_state_triaxial)
     endif()
+    # The bonds' state through data files and state files (write_data, bondlaw/read_state), the converter.
+    add_test(NAME lammps_state
+             COMMAND bash ${deck_dir}/tests/state.sh $<TARGET_FILE:lmp_bondlaw> $<TARGET_FILE:make_sample>
+                     ${deck_dir}/in.cemented_sample ${BONDLAW_MPIEXEC} $<TARGET_FILE:lammps_state>
+                     ${CMAKE_CURRENT_BINARY_DIR}/test_state)
+    set_tests_properties(lammps_state PROPERTIES TIMEOUT 300)
     add_test(NAME lammps_input_errors
              COMMAND bash ${deck_dir}/tests/input_errors.sh $<TARGET_FILE:lmp_bondlaw> ${BONDLAW_MPIEXEC}
                      ${CMAKE_CURRENT_BINARY_DIR}/test_input_errors)

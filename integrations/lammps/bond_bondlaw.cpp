@@ -47,7 +47,6 @@ namespace {
 
 // The restart file's mark of the bond style's section and of its record layout.
 constexpr char restart_magic[8] = {'b', 'o', 'n', 'd', 'l', 'a', 'w', '3'};
-constexpr int restart_settings = 7;  // Ep, xi, mu, beta_c, f_c, crushed_fn, flush
 
 const char *const events_header = "step atom1 atom2 mode type fn fs2 fr2 ft2 bond_normal_force released_energy";
 
@@ -152,9 +151,9 @@ int FixBondlawState::maxsize_restart() { return columns_ + 1; }
 
 void FixBondlawState::write_data_section_size(int, int &, int &) {
   fail_all(error, "write_data cannot keep the bonds' state (fix bondlaw/state): LAMMPS 2021 cannot read a fix's "
-                  "per-atom array back from a data file. Use write_restart to continue exactly, or "
-                  "'write_data FILE nofix' for positions and bonds only (read back, every bond forms again, "
-                  "stress-free where it then is)");
+                  "per-atom array back from a data file. lmp_bondlaw's write_data writes it into FILE.state "
+                  "(bondlaw/write_state); else use write_restart, or 'write_data FILE nofix' for positions and "
+                  "bonds only (read back, every bond forms again, stress-free where it then is)");
 }
 
 double FixBondlawState::memory_usage() { return double(rows_) * columns_ * sizeof(double); }
@@ -466,17 +465,7 @@ void BondBondlaw::init_style() {
   build_laws();
   read_geometry();
 
-  // The per-bond records: fix bondlaw/state, one slot of record_doubles per bond of the atom.
-  const int columns = atom->bond_per_atom * record_doubles;
-  int index = modify->find_fix(fix_id_);
-  if (index < 0) {
-    modify->add_fix(fix_id_ + " all bondlaw/state " + std::to_string(columns));
-    index = modify->find_fix(fix_id_);
-  }
-  storage_ = dynamic_cast<FixBondlawState *>(modify->fix[index]);
-  if (!storage_ || storage_->columns() != columns)
-    fail_all(error, "bond_style bondlaw: fix " + fix_id_ + " is not the bonds' records (fix bondlaw/state with " +
-                        std::to_string(columns) + " columns): bonds per atom changed since it was made?");
+  records();
   if (modify->find_fix(prune_fix_id_) < 0) modify->add_fix(prune_fix_id_ + " all bondlaw/prune");
   if (run_starts && comm->me == 0 && !settings_logged_) {  // what is in effect (also after read_restart)
     settings_logged_ = true;
@@ -489,6 +478,21 @@ void BondBondlaw::init_style() {
                             (events_file_.empty() ? "(none)" : events_file_) + "\n");
   }
   if (run_starts && comm->me == 0 && !events_file_.empty() && !events_) open_events_file();
+}
+
+// The per-bond records: fix bondlaw/state, one slot of record_doubles per bond of the atom.
+FixBondlawState *BondBondlaw::records() {
+  const int columns = atom->bond_per_atom * record_doubles;
+  int index = modify->find_fix(fix_id_);
+  if (index < 0) {
+    modify->add_fix(fix_id_ + " all bondlaw/state " + std::to_string(columns));
+    index = modify->find_fix(fix_id_);
+  }
+  storage_ = dynamic_cast<FixBondlawState *>(modify->fix[index]);
+  if (!storage_ || storage_->columns() != columns)
+    fail_all(error, "bond_style bondlaw: fix " + fix_id_ + " is not the bonds' records (fix bondlaw/state with " +
+                        std::to_string(columns) + " columns): bonds per atom changed since it was made?");
+  return storage_;
 }
 
 void BondBondlaw::before_neighbor_build() {
@@ -1126,11 +1130,9 @@ double BondBondlaw::equilibrium_distance(int) { return 0.0; }  // spheres of any
 void BondBondlaw::write_restart(FILE *fp) {
   write_restart_settings(fp);
   bool ok = true;
-  for (std::size_t t = 1; t < coefficients_.size(); ++t) {
-    const TypeCoefficients &c = coefficients_[t];
-    const double row[6] = {c.youngs_modulus, c.poisson_ratio, c.compressive_strength, c.tensile_strength, c.beta_b,
-                           c.post_failure ? 1.0 : 0.0};
-    ok = ok && std::fwrite(row, sizeof(double), 6, fp) == 6;
+  for (int t = 1; t < int(coefficients_.size()); ++t) {
+    const std::array<double, coefficients_count> row = coefficients_row(t);
+    ok = ok && std::fwrite(row.data(), sizeof(double), row.size(), fp) == row.size();
   }
   if (!ok) fail_one(error, std::string("bond_style bondlaw: cannot write the restart file: ") + std::strerror(errno));
 }
@@ -1143,14 +1145,42 @@ void BondBondlaw::read_restart(FILE *fp) {
     fail_one(error, "bond_style bondlaw: truncated restart file");
   MPI_Bcast(rows.data(), int(rows.size()), MPI_DOUBLE, 0, world);
   for (int t = 1; t <= atom->nbondtypes; ++t) {
-    const double *row = &rows[std::size_t(t - 1) * 6];
-    const std::string where = "bond_coeff bondlaw: restart file, bond type " + std::to_string(t);
-    if (row[5] != 0.0 && row[5] != 1.0)
-      fail_all(error, where + ": post_failure = " + shortest(row[5]) + " is invalid; valid: 0 or 1");
-    coefficients_[std::size_t(t)] = {row[0], row[1], row[2], row[3], row[4], row[5] != 0.0};
-    check_coefficients(where, coefficients_[std::size_t(t)]);
-    setflag[t] = 1;
+    std::array<double, coefficients_count> row;
+    std::copy_n(&rows[std::size_t(t - 1) * 6], row.size(), row.begin());
+    set_coefficients("bond_coeff bondlaw: restart file, bond type " + std::to_string(t), t, row);
   }
+}
+
+std::array<double, BondBondlaw::coefficients_count> BondBondlaw::coefficients_row(int type) const {
+  const TypeCoefficients &c = coefficients_[std::size_t(type)];
+  return {c.youngs_modulus, c.poisson_ratio, c.compressive_strength, c.tensile_strength, c.beta_b,
+          c.post_failure ? 1.0 : 0.0};
+}
+
+void BondBondlaw::set_coefficients(const std::string &where, int type,
+                                   const std::array<double, coefficients_count> &row) {
+  if (!allocated) allocate();
+  if (type < 1 || type > atom->nbondtypes)
+    fail_all(error, where + ": bond type " + std::to_string(type) + " is out of range; valid range: [1, " +
+                        std::to_string(atom->nbondtypes) + "]");
+  if (row[5] != 0.0 && row[5] != 1.0)
+    fail_all(error, where + ": post_failure = " + shortest(row[5]) + " is invalid; valid: 0 or 1");
+  coefficients_[std::size_t(type)] = {row[0], row[1], row[2], row[3], row[4], row[5] != 0.0};
+  check_coefficients(where, coefficients_[std::size_t(type)]);
+  setflag[type] = 1;
+}
+
+std::array<double, BondBondlaw::settings_count> BondBondlaw::settings_row() const {
+  return {particle_.youngs_modulus,      particle_.stiffness_ratio, particle_.friction,
+          particle_.contact_size_factor, particle_.crushing_factor, crushed_fn_,
+          double(flush_every_)};
+}
+
+void BondBondlaw::set_settings(const std::string &where, const std::array<double, settings_count> &row) {
+  particle_ = {row[0], row[1], row[2], row[3], row[4]};
+  crushed_fn_ = row[5];
+  check_settings(where, row[6]);
+  settings_logged_ = false;  // the next run logs what is in effect
 }
 
 // The bond records' layout, named field by field (checkpoint.hpp's tag of
@@ -1163,15 +1193,13 @@ static std::string record_layout_tag() {
 // settings, then the geometry and events file names (each string: length,
 // characters).
 void BondBondlaw::write_restart_settings(FILE *fp) {
-  const double row[restart_settings] = {particle_.youngs_modulus,      particle_.stiffness_ratio, particle_.friction,
-                                        particle_.contact_size_factor, particle_.crushing_factor, crushed_fn_,
-                                        double(flush_every_)};
+  const std::array<double, settings_count> row = settings_row();
   const std::string layout = record_layout_tag();
   const int layout_length = int(layout.size());
   bool ok = std::fwrite(restart_magic, 1, sizeof restart_magic, fp) == sizeof restart_magic &&
             std::fwrite(&layout_length, sizeof layout_length, 1, fp) == 1 &&
             std::fwrite(layout.data(), 1, layout.size(), fp) == layout.size() &&
-            std::fwrite(row, sizeof(double), restart_settings, fp) == std::size_t(restart_settings);
+            std::fwrite(row.data(), sizeof(double), row.size(), fp) == row.size();
   for (const std::string *name : {&geometry_file_, &events_file_}) {
     const int length = int(name->size());
     ok = ok && std::fwrite(&length, sizeof length, 1, fp) == 1 &&
@@ -1182,7 +1210,7 @@ void BondBondlaw::write_restart_settings(FILE *fp) {
 
 void BondBondlaw::read_restart_settings(FILE *fp) {
   char magic[sizeof restart_magic] = {};
-  double row[restart_settings] = {};
+  std::array<double, settings_count> row{};
   if (comm->me == 0) {
     if (std::fread(magic, 1, sizeof magic, fp) != sizeof magic || std::memcmp(magic, restart_magic, sizeof magic) != 0)
       fail_one(error, "bond_style bondlaw: the restart file was written by another version of the bond style");
@@ -1191,16 +1219,14 @@ void BondBondlaw::read_restart_settings(FILE *fp) {
       fail_one(error, "bond_style bondlaw: truncated restart file");
     std::string layout(std::size_t(layout_length), '\0');
     if (std::fread(layout.data(), 1, layout.size(), fp) != layout.size() ||
-        std::fread(row, sizeof(double), restart_settings, fp) != std::size_t(restart_settings))
+        std::fread(row.data(), sizeof(double), row.size(), fp) != row.size())
       fail_one(error, "bond_style bondlaw: truncated restart file");
     if (layout != record_layout_tag())
       fail_one(error, "bond_style bondlaw: the restart file's bond records have another layout (number type, feature "
                       "set or version)\n  file:  " + layout + "\n  build: " + record_layout_tag());
   }
-  MPI_Bcast(row, restart_settings, MPI_DOUBLE, 0, world);
-  particle_ = {row[0], row[1], row[2], row[3], row[4]};
-  crushed_fn_ = row[5];
-  check_settings("bond_style bondlaw: restart file", row[6]);  // as the deck's: an edited file stops here
+  MPI_Bcast(row.data(), int(row.size()), MPI_DOUBLE, 0, world);
+  set_settings("bond_style bondlaw: restart file", row);  // as the deck's: an edited file stops here
   for (std::string *name : {&geometry_file_, &events_file_}) {
     int length = 0;
     if (comm->me == 0 && (std::fread(&length, sizeof length, 1, fp) != 1 || length < 0 || length > 1 << 20))

@@ -21,6 +21,7 @@
 
 #include <bondlaw/bondlaw.hpp>
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -98,6 +99,20 @@ class BondBondlaw : public Bond {
   void form_record(int atom, int slot, int type, double radius1, double radius2, double Db, double Hb,
                    double overlap);
 
+  // For bondlaw/write_state and bondlaw/read_state (state_bondlaw.cpp): the
+  // settings (youngs stiffness_ratio friction contact_size crushing
+  // crushed_fn flush) and a bond type's coefficients (Eb nu_b sigma_c
+  // sigma_t beta_b post_failure) as the restart file's rows, set from such
+  // rows through the deck's checks (`where` names the source in errors);
+  // the records' storage, made now if no run has made it yet; one record.
+  static constexpr int settings_count = 7, coefficients_count = 6;
+  std::array<double, settings_count> settings_row() const;
+  void set_settings(const std::string &where, const std::array<double, settings_count> &row);
+  std::array<double, coefficients_count> coefficients_row(int type) const;
+  void set_coefficients(const std::string &where, int type, const std::array<double, coefficients_count> &row);
+  class FixBondlawState *records();
+  double *record_of(int atom, int slot);
+
  private:
   // Material of one bond type (bond_coeff), or the post-failure marker.
   struct TypeCoefficients {
@@ -135,7 +150,6 @@ class BondBondlaw : public Bond {
   void read_geometry();
   void open_events_file();
   int slot_of(int atom, tagint partner) const;
-  double *record_of(int atom, int slot);
   void switch_type(int n, int new_type);
   void flush_events();
   void write_events(const std::vector<Event> &events);
@@ -217,9 +231,10 @@ class BondBondlaw : public Bond {
 
 // fix bondlaw/state (added by bond_style bondlaw): the per-atom records, one
 // per bond slot of each atom. They migrate and sort with their atoms and go
-// into restart files. write_data refuses them (LAMMPS 2021 cannot read a
-// fix's per-atom array back from a data file): `write_data FILE nofix`
-// leaves them out, write_restart keeps them exactly.
+// into restart files. LAMMPS 2021 cannot read a fix's per-atom array back
+// from a data file: lmp_bondlaw's write_data writes them into a state file
+// beside the data file instead (state_bondlaw.h), with this fix's data
+// section off; LAMMPS's own write_data refuses them.
 class FixBondlawState : public Fix {
  public:
   FixBondlawState(LAMMPS *lmp, int narg, char **arg);

@@ -16,8 +16,8 @@
 # are summed in another order on 2 ranks; measured ~1e-8). A restart file of
 # another record layout is refused; one whose settings or bond_coeff row were
 # edited (flush 0, -5, 2.5; friction NaN; crushed_fn 2; beta_b NaN; Eb -1)
-# stops with the deck's error naming the setting. write_data refuses the
-# bonds' state and names the way out; write_data nofix writes the file.
+# stops with the deck's error naming the setting. write_data writes the data
+# file and its state file; write_data nofix writes the data file.
 #   restart.sh LMP_BONDLAW MAKE_SAMPLE DECK MPIEXEC WORKDIR
 set -uo pipefail
 lmp_bondlaw=$1 make_sample=$2 deck=$3 mpiexec=$4 work=$5
@@ -116,10 +116,11 @@ reference_1/events.txt | wc -l) earlier events kept, $later of later steps dropp
 echo "reissued: $later events of steps after 2000 dropped and written again"
 compare reissued reference_1 2050 3000 4000
 
-# write_data: the bonds' state cannot round-trip through a data file in LAMMPS 2021.
+# write_data writes the data file and the bonds' state beside it (state.sh continues from them).
 with_runs "$deck" write_data.in $'run 10\nwrite_data ${out}/sample.data'
-lmp write_data 1 write_data.in "${exact[@]}" && { echo "FAIL: write_data wrote the bonds' state"; failures=$((failures + 1)); }
-check expect_error write_data "write_data cannot keep the bonds' state .*write_data FILE nofix"
+check lmp write_data 1 write_data.in "${exact[@]}"
+check grep -q "^Bonds" write_data/sample.data
+check grep -q "^bondlaw-state 1" write_data/sample.data.state
 with_runs "$deck" write_data_nofix.in $'run 10\nwrite_data ${out}/sample.data nofix'
 check lmp write_data_nofix 1 write_data_nofix.in "${exact[@]}"
 check grep -q "^Bonds" write_data_nofix/sample.data
