@@ -136,30 +136,30 @@ void def_formulas(py::module_& m) {
 
 // ---- parameters (double: the Python objects; the float laws convert) ----
 
-template <class T>
-bondlaw::ParticleParameters<T> particle_as(const bondlaw::ParticleParameters<double>& p) {
+template <class T, class S>
+bondlaw::ParticleParameters<T> particle_as(const bondlaw::ParticleParameters<S>& p) {
   const auto& v = p.values();
   return bondlaw::ParticleParameters<T>({T(v.youngs_modulus), T(v.stiffness_ratio), T(v.friction),
                                          T(v.contact_size_factor), T(v.crushing_factor), T(v.density)});
 }
-template <class T>
-bondlaw::BondMaterial<T> material_as(const bondlaw::BondMaterial<double>& p) {
+template <class T, class S>
+bondlaw::BondMaterial<T> material_as(const bondlaw::BondMaterial<S>& p) {
   const auto& v = p.values();
   return bondlaw::BondMaterial<T>({T(v.youngs_modulus), T(v.poisson_ratio), T(v.compressive_strength),
                                    T(v.tensile_strength), T(v.min_slenderness)});
 }
-template <class T>
-bondlaw::EnvelopeFit<T> envelope_as(const bondlaw::EnvelopeFit<double>& e) {
+template <class T, class S>
+bondlaw::EnvelopeFit<T> envelope_as(const bondlaw::EnvelopeFit<S>& e) {
   return {T(e.k1), T(e.k2), T(e.k3)};
 }
-template <class T>
-bondlaw::FailureFit<T> fit_as(const bondlaw::FailureFit<double>& p) {
+template <class T, class S>
+bondlaw::FailureFit<T> fit_as(const bondlaw::FailureFit<S>& p) {
   const auto& v = p.values();
   return bondlaw::FailureFit<T>({T(v.C1), T(v.C2), T(v.C3), envelope_as<T>(v.shear), envelope_as<T>(v.rolling),
                                  envelope_as<T>(v.twisting)});
 }
-template <class T>
-bondlaw::PostFailureParameters<T> post_failure_as(const bondlaw::PostFailureParameters<double>& p) {
+template <class T, class S>
+bondlaw::PostFailureParameters<T> post_failure_as(const bondlaw::PostFailureParameters<S>& p) {
   const auto& v = p.values();
   return bondlaw::PostFailureParameters<T>({T(v.crushed_fn), v.crushed_normal, v.slip_measure, v.shrinking_moments});
 }
@@ -167,6 +167,29 @@ bondlaw::PostFailureParameters<T> post_failure_as(const bondlaw::PostFailurePara
 std::tuple<double, double, double> envelope_tuple(const bondlaw::EnvelopeFit<double>& e) { return {e.k1, e.k2, e.k3}; }
 bondlaw::EnvelopeFit<double> envelope_from(const std::tuple<double, double, double>& t) {
   return {std::get<0>(t), std::get<1>(t), std::get<2>(t)};
+}
+
+// A field's value in a repr: enumerations by their Python names
+// (CrushedNormal.zero_offset), the rest as repr() gives them.
+std::string value_text(const py::object& value) {
+  const bool enumeration = py::hasattr(py::type::of(value), "__members__");
+  return (enumeration ? py::str(value) : py::repr(value)).cast<std::string>();
+}
+
+// TypeName(field=value, ...) over the class's properties in definition order
+// (a new property shows up by itself): a parameter set's repr is the call
+// that makes it.
+std::string values_repr(const py::object& self) {
+  const py::type type = py::type::of(self);
+  const py::object property = py::module_::import("builtins").attr("property");
+  std::string text = type.attr("__name__").cast<std::string>() + "(";
+  bool first = true;
+  for (const auto& [key, attribute] : py::dict(type.attr("__dict__"))) {
+    if (!py::isinstance(attribute, property)) continue;
+    text += (first ? "" : ", ") + key.cast<std::string>() + "=" + value_text(self.attr(key));
+    first = false;
+  }
+  return text + ")";
 }
 
 void def_parameters(py::module_& m) {
@@ -196,7 +219,8 @@ void def_parameters(py::module_& m) {
       .def_property_readonly("friction", [](const Particle& x) { return x->friction; })
       .def_property_readonly("contact_size_factor", [](const Particle& x) { return x->contact_size_factor; })
       .def_property_readonly("crushing_factor", [](const Particle& x) { return x->crushing_factor; })
-      .def_property_readonly("density", [](const Particle& x) { return x->density; });
+      .def_property_readonly("density", [](const Particle& x) { return x->density; })
+      .def("__repr__", &values_repr);
 
   using Material = bondlaw::BondMaterial<double>;
   const Material::Values b{};
@@ -212,7 +236,8 @@ void def_parameters(py::module_& m) {
       .def_property_readonly("poisson_ratio", [](const Material& x) { return x->poisson_ratio; })
       .def_property_readonly("compressive_strength", [](const Material& x) { return x->compressive_strength; })
       .def_property_readonly("tensile_strength", [](const Material& x) { return x->tensile_strength; })
-      .def_property_readonly("min_slenderness", [](const Material& x) { return x->min_slenderness; });
+      .def_property_readonly("min_slenderness", [](const Material& x) { return x->min_slenderness; })
+      .def("__repr__", &values_repr);
 
   using Fit = bondlaw::FailureFit<double>;
   const Fit::Values f{};
@@ -228,7 +253,8 @@ void def_parameters(py::module_& m) {
       .def_property_readonly("C3", [](const Fit& x) { return x->C3; })
       .def_property_readonly("shear", [](const Fit& x) { return envelope_tuple(x->shear); })
       .def_property_readonly("rolling", [](const Fit& x) { return envelope_tuple(x->rolling); })
-      .def_property_readonly("twisting", [](const Fit& x) { return envelope_tuple(x->twisting); });
+      .def_property_readonly("twisting", [](const Fit& x) { return envelope_tuple(x->twisting); })
+      .def("__repr__", &values_repr);
 
   using Post = bondlaw::PostFailureParameters<double>;
   const Post::Values q{};
@@ -242,7 +268,8 @@ void def_parameters(py::module_& m) {
       .def_property_readonly("crushed_fn", [](const Post& x) { return x->crushed_fn; })
       .def_property_readonly("crushed_normal", [](const Post& x) { return x->crushed_normal; })
       .def_property_readonly("slip_measure", [](const Post& x) { return x->slip_measure; })
-      .def_property_readonly("shrinking_moments", [](const Post& x) { return x->shrinking_moments; });
+      .def_property_readonly("shrinking_moments", [](const Post& x) { return x->shrinking_moments; })
+      .def("__repr__", &values_repr);
 }
 
 // ---- the law's plain types: named fields from the field tables ----
@@ -253,7 +280,7 @@ std::string field_repr(const char* name, const Class& object, Visit&& for_each) 
   bool first = true;
   const py::object self = py::cast(object);
   for_each([&](const char* field) {
-    text += (first ? "" : ", ") + std::string(field) + "=" + py::repr(self.attr(field)).cast<std::string>();
+    text += (first ? "" : ", ") + std::string(field) + "=" + value_text(self.attr(field));
     first = false;
   });
   return text + ")";
@@ -313,12 +340,14 @@ void def_types(py::module_& m) {
   BONDLAW_KINEMATICS_FIELDS(BONDLAW_PY_FIELD)
 #undef BONDLAW_PY_FIELD
   kinematics.def_readwrite("dt", &Kinematics::dt);
+  kinematics.def("__repr__", &values_repr);
 
   py::class_<Loads> loads(m, named<T>("Loads").c_str(), "What sphere 1 exerts on sphere 2");
   loads.def(py::init<>());
 #define BONDLAW_PY_FIELD(name, type, kept) loads.def_readwrite(#name, &Loads::name);
   BONDLAW_LOADS_FIELDS(BONDLAW_PY_FIELD)
 #undef BONDLAW_PY_FIELD
+  loads.def("__repr__", &values_repr);
 
   py::class_<Diagnostics>(m, named<T>("BreakageDiagnostics").c_str())
       .def_readonly("fs2", &Diagnostics::fs2)
@@ -327,7 +356,8 @@ void def_types(py::module_& m) {
       .def_readonly("normal_force", &Diagnostics::normal_force)
       .def_readonly("shear_force", &Diagnostics::shear_force)
       .def_readonly("rolling_moment", &Diagnostics::rolling_moment)
-      .def_readonly("twisting_moment", &Diagnostics::twisting_moment);
+      .def_readonly("twisting_moment", &Diagnostics::twisting_moment)
+      .def("__repr__", &values_repr);
   py::class_<Event>(m, named<T>("BreakageEvent").c_str())
       .def_readonly("mode", &Event::mode)
       .def_readonly("kind", &Event::kind)
@@ -335,11 +365,13 @@ void def_types(py::module_& m) {
       .def_readonly("diagnostics", &Event::diagnostics)
       .def_readonly("released_energy", &Event::released_energy)
       .def_property_readonly("occurred", &Event::occurred)
-      .def("__bool__", &Event::occurred);
+      .def("__bool__", &Event::occurred)
+      .def("__repr__", &values_repr);
   py::class_<Result>(m, named<T>("StepResult").c_str())
       .def_readonly("state", &Result::state)
       .def_readonly("loads", &Result::loads)
-      .def_readonly("event", &Result::event);
+      .def_readonly("event", &Result::event)
+      .def("__repr__", &values_repr);
   (void)F;
 
   m.def(named<T>("contact_kinematics").c_str(), &bondlaw::checked_contact_kinematics<T>, "x1"_a, "v1"_a, "w1"_a, "R1"_a, "x2"_a, "v2"_a, "w2"_a,
@@ -569,6 +601,12 @@ void def_law(py::module_& m) {
            }),
            "particle"_a = bondlaw::ParticleParameters<double>{}, "material"_a = bondlaw::BondMaterial<double>{},
            "fit"_a = bondlaw::FailureFit<double>{}, "post_failure"_a = bondlaw::PostFailureParameters<double>{})
+      .def_property_readonly("particle", [](const Law& law) { return particle_as<double>(law.particle()); })
+      .def_property_readonly("material", [](const Law& law) { return material_as<double>(law.material()); })
+      .def_property_readonly("fit", [](const Law& law) { return fit_as<double>(law.fit()); })
+      .def_property_readonly("post_failure",
+                             [](const Law& law) { return post_failure_as<double>(law.post_failure()); })
+      .def("__repr__", &values_repr)
       .def("make_bond", &Law::make_bond, "R1"_a, "R2"_a, "Db"_a, "Hb"_a, "breakable"_a = true,
            "One bond's constants: Db = bond diameter, Hb = gap (0: parallel, > 0: serial) [m]")
       .def("make_bond_from_ratio", &Law::make_bond_from_ratio, "R1"_a, "R2"_a, "beta_b"_a, "Hb"_a,

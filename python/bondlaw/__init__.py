@@ -19,7 +19,7 @@ import inspect as _inspect
 
 import numpy as _np
 
-from . import _core
+from . import _core, _formulas
 from ._core import (  # noqa: F401  (the public names)
     BondKind,
     BondMaterial,
@@ -35,23 +35,8 @@ from ._core import (  # noqa: F401  (the public names)
 
 FORMULAS = [name for name in dir(_core.f64) if not name.startswith("_")]
 
-
-def _formula(name):
-    f64, f32 = getattr(_core.f64, name), getattr(_core.f32, name)
-
-    def formula(*args, **kwargs):
-        dtype = _np.result_type(*args, *kwargs.values())
-        return (f32 if dtype in (_np.float32, _np.float16) else f64)(*args, **kwargs)
-
-    formula.__name__ = formula.__qualname__ = name
-    formula.__doc__ = (f64.__doc__ or "") + (
-        "\n\nVectorized with numpy broadcasting: scalars in, a float out; arrays in, an array out. "
-        "In float32 when numpy's result type of the arguments is float32, else float64.")
-    return formula
-
-
 for _name in FORMULAS:
-    globals()[_name] = _formula(_name)
+    globals()[_name] = _formulas.make(_name, getattr(_core.f64, _name), getattr(_core.f32, _name))
 del _name
 
 _EXACT_FLOAT_INTEGERS = 2.0 ** 53  # a float above this may already be a rounded id

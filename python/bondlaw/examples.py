@@ -3,11 +3,15 @@
 The programs are the C++ examples (examples/*.cpp) built with the project;
 they are found in $BONDLAW_EXAMPLES_DIR, else the build tree this package
 came from, else the installed package's programs/ directory, else on PATH.
-Long runs show a progress bar (tqdm, if installed); Ctrl-C stops the program
-and raises KeyboardInterrupt."""
+Long runs show a progress bar (tqdm, if installed): the triaxial drivers'
+bar counts the shear stages' steps against the total their options give,
+and a failed run leaves no bar. Ctrl-C stops the program and raises
+KeyboardInterrupt."""
 
 import csv
+import functools
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -67,25 +71,33 @@ def _arguments(options):
     return args
 
 
-def run(name, options, total=None, progress=True, description=None):
+def run(name, options, total=None, progress=True, description=None, unit="line", count=None):
     """Runs example `name` with --key value options; returns its standard
-    output lines. A progress bar counts its output lines against `total`."""
+    output lines. A progress bar (tqdm, if installed) counts `count(line)`
+    of each output line (default 1) against `total`, in `unit`; it shows
+    after a second, so a run that fails at once shows none, and a failed or
+    interrupted run clears it before the error reaches the caller."""
     command = [program(name)] + _arguments(options)
     bar = None
     if progress:
         try:
             from tqdm import tqdm
-            bar = tqdm(total=total, desc=description or name, unit="line", leave=False)
+            bar = tqdm(total=total, desc=description or name, unit=unit, leave=True, delay=1.0)
         except ImportError:
             bar = None
+    # The programs' stdout into a pipe is block-buffered: their lines would all come at the end, the bar
+    # standing still till then. stdbuf (coreutils) makes it line-buffered; it execs the program (same pid).
+    launch = ["stdbuf", "-oL"] + command if bar is not None and shutil.which("stdbuf") else command
     lines = []
     errors = tempfile.TemporaryFile(mode="w+")  # not a pipe: a chatty stderr cannot stall the child
-    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=errors, text=True, start_new_session=True)
+    child = subprocess.Popen(launch, stdout=subprocess.PIPE, stderr=errors, text=True, start_new_session=True)
     try:
         for line in child.stdout:
             lines.append(line.rstrip("\n"))
             if bar is not None:
-                bar.update(1)
+                step = count(lines[-1]) if count else 1
+                if step:
+                    bar.update(step)
         child.wait()
     except KeyboardInterrupt:  # stop the program cleanly, then let the caller see the interrupt
         os.killpg(child.pid, signal.SIGTERM)
@@ -97,6 +109,8 @@ def run(name, options, total=None, progress=True, description=None):
         raise
     finally:
         if bar is not None:
+            if child.returncode != 0:  # failed, interrupted (or not waited for): no bar left on screen
+                bar.leave = False
             bar.close()
         child.stdout.close()
     errors.seek(0)
@@ -105,6 +119,69 @@ def run(name, options, total=None, progress=True, description=None):
     if child.returncode != 0:
         raise RuntimeError(f"{name} {' '.join(command[1:])}: exit status {child.returncode}: {error.strip()}")
     return lines
+
+
+@functools.lru_cache(maxsize=None)
+def _defaults(path):
+    """{option: default} from the program's --help ("--shear-steps N ...
+    default: 40000"), {} where it has none."""
+    try:
+        text = subprocess.run([path, "--help"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return {}
+    defaults, option = {}, None
+    for line in text.splitlines():
+        start = re.match(r"\s*--([\w-]+)", line)
+        if start:
+            option = start.group(1).replace("-", "_")
+        elif option and "default: " in line:
+            defaults[option] = line.rsplit("default: ", 1)[1].split()[0]
+            option = None
+    return defaults
+
+
+_STRAIN_LINE = re.compile(r"\s+strain [-+0-9.eE]+ %")
+
+
+def _shear_progress(options, test):
+    """(total, count) for run(): every test's shear steps (contents x
+    confining stresses, one stress unconfined), and the steps each output
+    line stands for. cemented_triaxial prints a "strain" line every
+    shear_steps // 5 steps (at least 1) and its "energy" line when a test's
+    shear stage ends (the count is set to that test's end there)."""
+    defaults = _defaults(program("cemented_triaxial"))
+
+    def option(key):
+        value = options.get(key)
+        return defaults.get(key) if value is None else value
+
+    def items(value):
+        if value is None:
+            return None
+        if isinstance(value, (list, tuple)):
+            return len(value)
+        return len(str(value).split(",")) if isinstance(value, str) else 1
+
+    contents, pressures = items(option("contents")), 1 if test == "unconfined" else items(option("confining"))
+    steps = option("shear_steps")
+    if contents is None or pressures is None or steps is None:
+        return None, None  # a program without those defaults: a bar without a total
+    steps = int(steps)
+    every = max(1, steps // 5)
+    counted = {"steps": 0, "tests": 0}
+
+    def count(line):
+        if _STRAIN_LINE.match(line):
+            done = every
+        elif line.startswith("  energy:"):
+            counted["tests"] += 1
+            done = counted["tests"] * steps - counted["steps"]
+        else:
+            return 0
+        counted["steps"] += done
+        return done
+
+    return contents * pressures * steps, count
 
 
 def bonded_pair(**options):
@@ -129,8 +206,10 @@ def triaxial(out=None, progress=True, test="triaxial", **options):
     confining stresses the keys are (content, confining [Pa]) pairs."""
     with tempfile.TemporaryDirectory() as scratch:
         directory = out or scratch
-        lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=None,
-                    progress=progress, description=f"cemented_triaxial --test {test}")
+        total, count = _shear_progress(options, test) if progress else (None, None)
+        lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=total,
+                    progress=progress, description=f"cemented_triaxial --test {test}", unit="shear step",
+                    count=count)
         return {"log": lines, **read_triaxial(directory, test)}
 
 
