@@ -28,3 +28,8 @@ if(BONDLAW_BUILD_TESTS)
   # -j2 on two cores) two spinning threads took 244 s instead of 14 once.
   set_tests_properties(triaxial_reduced PROPERTIES LABELS slow TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
+# The lateral walls within 1 % of the confining stress (the servo), ~15 s.
+bondlaw_program_test(triaxial_servo test_triaxial_servo.cpp cemented_triaxial CEMENTED_TRIAXIAL_EXE)
+if(BONDLAW_BUILD_TESTS)
+  set_tests_properties(triaxial_servo PROPERTIES LABELS slow TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+endif()

@@ -50,6 +50,7 @@ struct Options {
   long shear_steps = 40000;
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
   double time_step_fraction = 0.2;  // of the smallest critical time step
+  std::string servo = "pi";  // the walls' servo in the tests: pi (dem::servo's default) or proportional (before)
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
   std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
   std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
@@ -94,6 +95,10 @@ bool parse(int argc, char** argv, Options& o) {
             "time step of the compression and shear stages as a fraction of the critical one (the loading rate "
             "is --strain over --shear-steps steps)",
             cli::open_closed(0, 1))
+      .choice("--servo", o.servo,
+              "the walls' servo in consolidation and shear (dem::servo): pi, proportional-integral with the "
+              "prediction of the pending wall move; proportional, the servo before (gain 0.3, for comparisons)",
+              {"pi", "proportional"})
       .choice("--test", o.test,
               "triaxial: drained, lateral walls servoed to --confining; unconfined (Fig. 17): after cementation "
               "at 50 kPa the walls are unloaded to 1 kPa, then the lateral walls retreat (at twice the axial "
@@ -154,11 +159,23 @@ dem::Law make_law(const Options& o, double friction) {
   return dem::Law(particle, material, bondlaw::FailureFit<double>(fit));
 }
 
+// dem::servo's settings.
+struct ServoLaw {
+  double alpha, integral_steps;
+  bool prediction;
+};
+constexpr ServoLaw pi_servo{dem::servo_alpha, dem::servo_integral_steps, true};
+constexpr ServoLaw proportional_servo{0.3, 0, false};  // the servo before the integral action
+ServoLaw servo_law(const Options& o) { return o.servo == "pi" ? pi_servo : proportional_servo; }
+void servo(Simulation& s, int axis, double target, const ServoLaw& law) {
+  dem::servo(s, axis, target, law.alpha, law.integral_steps, law.prediction);
+}
+
 // Servo every axis to `stress` until all three agree within 1 % (or the step budget ends).
-void consolidate(Simulation& s, double stress, long max_steps) {
+void consolidate(Simulation& s, double stress, long max_steps, const ServoLaw& law) {
   for (long i = 0; i < max_steps; ++i) {
     cli::check_interrupt();
-    for (int axis = 0; axis < 3; ++axis) dem::servo(s, axis, stress);
+    for (int axis = 0; axis < 3; ++axis) servo(s, axis, stress, law);
     s.step();
     if (i % 200 == 0 && i > 2000) {
       bool done = true;
@@ -233,11 +250,12 @@ Curve run_content(Simulation s, const Options& o, double content,
     std::printf("  uncemented\n");
   }
   s.reset_profile();
+  s.servo_states = {};  // the servo learns afresh, as in.cemented_triaxial's from the packing
   s.dt = o.time_step_fraction * s.critical_time_step();
   std::printf("  time step %.17g s\n", s.dt);  // what in.cemented_triaxial takes as -var dt to compare
   const bool unconfined = o.test == "unconfined";
   const double lateral = unconfined ? 0.0 : confining;  // unconfined: the lateral walls push on nothing
-  consolidate(s, unconfined ? unconfined_seating : confining, 60000);
+  consolidate(s, unconfined ? unconfined_seating : confining, 60000, servo_law(o));
   const double H0 = s.high.z - s.low.z, V0 = s.volume();
   const std::size_t bonds0 = std::max<std::size_t>(1, s.intact_bonds());
   // Axial strain per second: logarithmic (--strain, the walls slow down with H) or engineering (--axial-strain).
@@ -245,9 +263,12 @@ Curve run_content(Simulation s, const Options& o, double content,
   const double rate = (engineering ? o.axial_strain / 100 : o.strain) / (double(o.shear_steps) * s.dt);
   cli::OutputFile curve(o.out + "/" + o.test + "_" + tag + ".csv");
   // breakage_rate: d(broken fraction)/d(axial strain), dilation_rate: -d(volumetric)/d(axial strain), both
-  // over the rows (Figs. 20, 21).
+  // over the rows (Figs. 20, 21). sigma_x, sigma_y, sigma_z: the mean stress on each axis's two walls
+  // (compression positive; x and y the lateral walls, z the axial ones), appended so the earlier columns keep
+  // their indices.
   curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
-              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual,breakage_rate,dilation_rate\n");
+              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual,breakage_rate,dilation_rate,"
+              "sigma_x_kPa,sigma_y_kPa,sigma_z_kPa\n");
   double last_ea = 0, last_ev = 0, last_broken = 0;
   bool made_unbreakable = false;
   const long progress_every = std::max(1L, o.shear_steps / 5);
@@ -264,8 +285,8 @@ Curve run_content(Simulation s, const Options& o, double content,
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i <= o.shear_steps; ++i) {
     cli::check_interrupt();
-    dem::servo(s, 0, lateral);
-    dem::servo(s, 1, lateral);
+    servo(s, 0, lateral, servo_law(o));
+    servo(s, 1, lateral, servo_law(o));
     if (unconfined) {  // the lateral walls retreat at twice the axial rate at least: the sample stands free
       const V width = s.high - s.low;
       s.wall_velocity_low.x = std::min(s.wall_velocity_low.x, -rate * width.x);
@@ -296,9 +317,10 @@ Curve run_content(Simulation s, const Options& o, double content,
       const double breakage_rate = dea > 0 ? (broken - last_broken) / dea : 0.0;
       const double dilation_rate = dea > 0 ? -(ev - last_ev) / dea : (unconfined ? ev : 0.0);  // nan unconfined
       last_ea = ea, last_ev = ev, last_broken = broken;
-      curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e,%.5g,%.5g\n", ea, q / 1e3, ev,
-                  broken, e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic,
-                  e.released, e.residual(), breakage_rate, dilation_rate);
+      curve.print("%.6f,%.4f,%.6f,%.5f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.3e,%.5g,%.5g,%.4f,%.4f,%.4f\n", ea,
+                  q / 1e3, ev, broken, e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping,
+                  e.kinetic, e.released, e.residual(), breakage_rate, dilation_rate, s.wall_stress(0) / 1e3,
+                  s.wall_stress(1) / 1e3, s.wall_stress(2) / 1e3);
       while (!snapshots.empty() && 100 * ea >= snapshots.front()) {  // Fig. 11: clusters; pictures of the bonds
         const std::vector<int> cluster = dem::bond_clusters(s);
         for (const auto& [size, count] : dem::cluster_size_histogram(cluster))
@@ -358,13 +380,16 @@ Simulation loose_sample(const Options& o, double friction) {
 
 // The sample: the loose packing compacted by the walls with `friction`
 // between the spheres (lower: denser), consolidated at 50 kPa, then given
-// the tests' friction 0.5 at the same stress.
+// the tests' friction 0.5 at the same stress. The servo here is the
+// proportional one, as it was: how fast the walls close in sets the void
+// ratio (with the integral action they close faster and leave a looser
+// sample, e 0.93 against 0.77 at 2000 spheres); the samples stay as they were.
 Simulation pack(const Options& o, double friction) {
   Simulation s = loose_sample(o, friction);
   dem::compact(s, 0.5, 400000, cli::check_interrupt);
-  consolidate(s, 50e3, 100000);
+  consolidate(s, 50e3, 100000, proportional_servo);
   s.law_ = make_law(o, 0.5);
-  consolidate(s, 50e3, 20000);
+  consolidate(s, 50e3, 20000, proportional_servo);
   return s;
 }
 

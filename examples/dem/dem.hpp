@@ -90,6 +90,15 @@ class Simulation {
   V wall_force_low{}, wall_force_high{};  // compressive force the spheres put on each wall [N]
   V wall_contacts_low{}, wall_contacts_high{};  // spheres touching each wall
   double dt = 0, damping = 0.7, time = 0, axial_strain_now = 0;
+  // dem::servo's state, per axis: the wall speed the integral action has learnt and the proportional part
+  // of the speed last set [m/s] (> 0: the walls move apart), for which target, and the step it last ran at
+  // (a gap or a new target starts it again from 0).
+  struct ServoState {
+    double target = 0, speed = 0, proportional = 0;
+    std::size_t step = 0;
+    bool active = false;
+  };
+  std::array<ServoState, 3> servo_states{};
   double skin = 0;
   std::size_t rebuilds = 0;
   // Wall-clock seconds spent in each part of step(), for the profile line.
@@ -150,9 +159,12 @@ class Simulation {
     seconds_walls_integration += std::chrono::duration<double>(t3 - t2).count();
     contact_steps += pairs.size();
     ++steps_;
+    ++total_steps_;
     time += dt;
   }
   std::size_t steps_taken() const { return steps_; }
+  // Steps since construction (reset_profile() does not reset it).
+  std::size_t total_steps() const { return total_steps_; }
 
   // The law's own cost, for the profile line: the scalar step
   // (ContactLaw::step) over copies of every contact's state with the last
@@ -545,7 +557,7 @@ class Simulation {
     high += wall_velocity_high * dt;
   }
 
-  std::size_t steps_ = 0;
+  std::size_t steps_ = 0, total_steps_ = 0;
   EnergyBudget measured_, start_, retired_;
   std::vector<double> elastic_;
   bool walls_seen_ = false;
@@ -568,21 +580,45 @@ class Simulation {
   std::vector<BreakageRecord> event_data_;
 };
 
-// Servo control of one axis (as in PFC): both walls move to bring the wall
-// stress to `target` (compression positive) at v = G (stress - target), with
-// G = alpha A / (k N dt): the change of wall force per step is then at most
-// alpha times the error, whatever the number N of spheres on the wall.
-inline void servo(Simulation& s, int axis, double target, double alpha = 0.3) {
+// Servo control of one axis (as in PFC), proportional-integral: both walls
+// move apart at
+//   v = p + u,  p = G (e - b p'),  u += G e / integral_steps,
+//   e = stress - target (compression positive),  G = alpha A / (k N dt),  b = k N dt / A = alpha / G,
+// clamped to a thousandth of the mean radius per step; p' is the last
+// call's p (as clamped), u the learnt speed (Simulation::servo_states). G
+// alone changes the wall force per step by alpha times the error (the wall
+// springs of the N spheres on the wall) but leaves an error of (wall speed
+// needed) / G while the sample dilates under shear (5-18 % of the confining
+// stress at alpha 0.3); u learns that speed and removes the lag. The last
+// speed set has moved the walls after the forces a call sees, so e - b p'
+// is the error that move will leave: without it p rings (a period of 6
+// steps at alpha 0.8, unstable at 1). u is not learnt on a clamped step (no
+// wind-up) and starts from 0 at a new target or when the axis was not
+// servoed at the previous step. integral_steps 0 and prediction false: the
+// proportional servo before the integral action.
+constexpr double servo_alpha = 1.0, servo_integral_steps = 20;  // the best of 0.3-1 and 10-200 (docs/validation.md)
+inline void servo(Simulation& s, int axis, double target, double alpha = servo_alpha,
+                  double integral_steps = servo_integral_steps, bool prediction = true) {
   const auto pick = [axis](const V& v) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; };
   const V size = s.high - s.low;
   const double area = axis == 0 ? size.y * size.z : axis == 1 ? size.x * size.z : size.x * size.y;
   const double touching = std::max(1.0, 0.5 * (pick(s.wall_contacts_low) + pick(s.wall_contacts_high)));
   const double gain = alpha * area / (s.mean_contact_stiffness() * touching * s.dt);
-  const double v = gain * (s.wall_stress(axis) - target);  // > 0: too much stress, open up
-  auto set = [axis](V& w, double value) { (axis == 0 ? w.x : axis == 1 ? w.y : w.z) = value; };
   const double limit = 1e-3 * s.mean_radius() / s.dt;  // never faster than a thousandth of a radius per step
-  set(s.wall_velocity_low, -std::clamp(v, -limit, limit));
-  set(s.wall_velocity_high, std::clamp(v, -limit, limit));
+  Simulation::ServoState& state = s.servo_states[std::size_t(axis)];
+  if (!state.active || state.target != target || state.step + 1 != s.total_steps()) state = {target, 0, 0, 0, true};
+  state.step = s.total_steps();
+  const double error = s.wall_stress(axis) - target;  // > 0: too much stress, open up
+  const double proportional = gain * error - (prediction ? alpha * state.proportional : 0.0);
+  if (integral_steps > 0) {
+    const double learnt = state.speed + gain * error / integral_steps;
+    if (std::abs(proportional + learnt) <= limit) state.speed = learnt;
+  }
+  const double v = std::clamp(proportional + state.speed, -limit, limit);
+  state.proportional = v - state.speed;
+  auto set = [axis](V& w, double value) { (axis == 0 ? w.x : axis == 1 ? w.y : w.z) = value; };
+  set(s.wall_velocity_low, -v);
+  set(s.wall_velocity_high, v);
 }
 
 }  // namespace dem

@@ -31,8 +31,8 @@ namespace {
 constexpr const char *walls_name = "fix bondlaw/walls";
 constexpr const char *axis_names = "xyz";
 
-// What goes into restart files: 6 positions, 3 velocities, 3 controls, 3 targets.
-constexpr int restart_values = 15;
+// What goes into restart files: 6 positions, 3 velocities, 3 controls, 3 targets, the servo's 3 u and 3 p'.
+constexpr int restart_values = 21;
 
 }  // namespace
 
@@ -57,9 +57,14 @@ FixBondlawWalls::FixBondlawWalls(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       gain_ = number(error, walls_name, key, arg[i + 1]);
       if (!(gain_ > 0 && gain_ <= 1))
         fail_all(error, std::string(walls_name) + ": gain = " + arg[i + 1] + " is invalid; valid range: (0, 1]");
+    } else if (key == "integral") {
+      integral_ = number(error, walls_name, key, arg[i + 1]);
+      if (!(integral_ >= 0 && integral_ < 1e300))
+        fail_all(error, std::string(walls_name) + ": integral = " + arg[i + 1] +
+                            " is invalid; valid range: [0, inf) steps (0: proportional only)");
     } else {
       fail_all(error, std::string(walls_name) + ": unknown keyword '" + key +
-                          "'; expected xlo xhi ylo yhi zlo zhi (all six), youngs, gain");
+                          "'; expected xlo xhi ylo yhi zlo zhi (all six), youngs, gain, integral");
     }
   }
   for (int k = 0; k < 6; ++k)
@@ -141,25 +146,31 @@ void FixBondlawWalls::end_of_step() {
     low_[a] -= velocity_[a] * dt;
     high_[a] += velocity_[a] * dt;
   }
-  set_velocities();
+  for (int a = 0; a < 3; ++a) set_velocity(a);
 }
 
-// velocity_[a] > 0: the axis's walls move apart at that speed each (dem::servo's law for a stress).
-void FixBondlawWalls::set_velocities() {
+// velocity_[a] > 0: the axis's walls move apart at that speed each (dem::servo's law for a stress, which
+// takes the last forces into the servo's state: once a step, as dem::servo).
+void FixBondlawWalls::set_velocity(int a) {
   const double dt = update->dt;
-  for (int a = 0; a < 3; ++a) {
-    const auto s = std::size_t(a);
-    switch (control_[s]) {
-      case Control::hold: velocity_[s] = 0; break;
-      case Control::speed: velocity_[s] = -target_[s]; break;
-      case Control::stress: {
-        const double touching = std::max(1.0, 0.5 * (touching_low_[s] + touching_high_[s]));
-        const double stiffness = bondlaw::particle_normal_stiffness(youngs_, mean_radius_);
-        const double gain = gain_ * area(a) / (stiffness * touching * dt);
-        const double limit = 1e-3 * mean_radius_ / dt;  // never faster than a thousandth of a radius per step
-        velocity_[s] = std::clamp(gain * (stress(a) - target_[s]), -limit, limit);
-        break;
+  const auto s = std::size_t(a);
+  switch (control_[s]) {
+    case Control::hold: velocity_[s] = 0; break;
+    case Control::speed: velocity_[s] = -target_[s]; break;
+    case Control::stress: {
+      const double touching = std::max(1.0, 0.5 * (touching_low_[s] + touching_high_[s]));
+      const double stiffness = bondlaw::particle_normal_stiffness(youngs_, mean_radius_);
+      const double gain = gain_ * area(a) / (stiffness * touching * dt);
+      const double limit = 1e-3 * mean_radius_ / dt;  // never faster than a thousandth of a radius per step
+      const double error = stress(a) - target_[s];
+      const double proportional = gain * error - gain_ * proportional_[s];  // less the move not yet seen
+      if (integral_ > 0) {
+        const double learnt = learnt_[s] + gain * error / integral_;
+        if (std::abs(proportional + learnt) <= limit) learnt_[s] = learnt;  // no wind-up on a clamped step
       }
+      velocity_[s] = std::clamp(proportional + learnt_[s], -limit, limit);
+      proportional_[s] = velocity_[s] - learnt_[s];
+      break;
     }
   }
 }
@@ -180,6 +191,8 @@ int FixBondlawWalls::modify_param(int narg, char **arg) {
   const std::string where = "fix_modify " + std::string(id) + " " + axis;
   if (narg < 2) fail_all(error, where + ": expected 'stress P', 'speed V' or 'hold'");
   const std::string control = arg[1];
+  const Control before = control_[a];
+  const double target_before = target_[a];
   if (control == "hold") {
     control_[a] = Control::hold;
     target_[a] = 0;
@@ -193,8 +206,12 @@ int FixBondlawWalls::modify_param(int narg, char **arg) {
   } else {
     fail_all(error, where + ": unknown control '" + control + "'; expected stress P, speed V or hold");
   }
-  // The next step's wall speed, from the last forces (dem::servo before a step). Needs a force evaluation.
-  if (update->dt > 0 && mean_radius_ > 0) set_velocities();
+  // A new control: the servo starts afresh and the axis's next speed comes from the last forces (dem::servo
+  // before a step; needs a force evaluation). The other axes keep the speeds their last step set.
+  if (control_[a] != before || target_[a] != target_before) {
+    learnt_[a] = proportional_[a] = 0;
+    if (update->dt > 0 && mean_radius_ > 0) set_velocity(int(a));
+  }
   return control == "hold" ? 2 : 3;
 }
 
@@ -207,6 +224,8 @@ void FixBondlawWalls::write_restart(FILE *fp) {
     values[6 + a] = velocity_[a];
     values[9 + a] = double(static_cast<int>(control_[a]));
     values[12 + a] = target_[a];
+    values[15 + a] = learnt_[a];
+    values[18 + a] = proportional_[a];
   }
   const int size = int(sizeof values);
   if (std::fwrite(&size, sizeof size, 1, fp) != 1 || std::fwrite(values, sizeof values, 1, fp) != 1)
@@ -222,6 +241,8 @@ void FixBondlawWalls::restart(char *buf) {
     velocity_[a] = values[6 + a];
     control_[a] = static_cast<Control>(int(values[9 + a]));
     target_[a] = values[12 + a];
+    learnt_[a] = values[15 + a];
+    proportional_[a] = values[18 + a];
   }
 }
 

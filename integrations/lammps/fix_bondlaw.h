@@ -1,7 +1,7 @@
 // The reference integrator's boundaries and time integration as LAMMPS fixes, for the
 // triaxial deck (in.cemented_triaxial):
 //
-// fix ID group bondlaw/walls xlo A xhi B ylo C yhi D zlo E zhi F [youngs Ep] [gain G]
+// fix ID group bondlaw/walls xlo A xhi B ylo C yhi D zlo E zhi F [youngs Ep] [gain G] [integral N]
 //   Six frictionless planar walls bounding the group (what examples/dem's
 //   Simulation has): a normal spring Kn = 2 Ep r (Table 1's Kn,p of the
 //   sphere's radius) per sphere touching a wall. Each axis is held, servoed
@@ -13,8 +13,16 @@
 //   them [m^3], 11-13 the mean number of spheres touching each axis's two
 //   walls. Global scalar: the wall springs' elastic energy [J]. Positions and
 //   controls go into restart files (the fix re-issued with the same ID after
-//   read_restart takes them back).
-// fix_modify ID x|y|z stress P   servo both walls of the axis to the compressive stress P [Pa] (dem::servo's law)
+//   read_restart takes them back), the servo's learnt speeds too.
+//   The servo (dem::servo's law): the walls move apart at v = p + u,
+//   p = G e - gain p' (p' the last step's p: the error less what the move
+//   not yet seen in the forces will take off), u += G e / integral each
+//   step (integral action: the speed the sample's dilation needs), e =
+//   stress - P, G = gain A / (Kn(mean radius) N dt) with N the spheres
+//   touching the axis's walls; v clamped at a thousandth of the mean radius
+//   per step (u not learnt then); p' and u 0 at a new control or target.
+//   Default gain 1, integral 20 steps (integral 0: proportional only).
+// fix_modify ID x|y|z stress P   servo both walls of the axis to the compressive stress P [Pa]
 // fix_modify ID x|y|z speed V    both walls move towards each other at V [m/s] each (negative: apart)
 // fix_modify ID x|y|z hold       both walls stay (the default)
 //
@@ -52,13 +60,14 @@ class FixBondlawWalls : public Fix {
  private:
   enum class Control { hold = 0, stress = 1, speed = 2 };
   double area(int axis) const;
-  void set_velocities();
+  void set_velocity(int axis);
   double stress(int axis) const { return 0.5 * (force_low_[axis] + force_high_[axis]) / area(axis); }
   std::array<double, 3> low_{}, high_{};                 // wall positions [m]
   std::array<Control, 3> control_{Control::hold, Control::hold, Control::hold};
   std::array<double, 3> target_{};                       // stress [Pa] or speed [m/s], by control
   std::array<double, 3> velocity_{};                     // > 0: the axis's walls move apart at this speed each
-  double youngs_ = 0.7e9, gain_ = 0.3;
+  std::array<double, 3> learnt_{}, proportional_{};      // the servo's u and p' [m/s], by axis
+  double youngs_ = 0.7e9, gain_ = 1, integral_ = 20;     // dem::servo_alpha, dem::servo_integral_steps [steps]
   double mean_radius_ = 0;                               // of the group, at init
   // The last force evaluation's sums over every rank: the compressive force on each wall [N], the spheres
   // touching it, the springs' energy.

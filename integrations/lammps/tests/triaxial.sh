@@ -5,7 +5,10 @@
 # time step the reference used. Required: the same bonds formed, the same
 # ordering of the contents, peak q within 10 % and the initial stiffness
 # (secant at 0.2 % axial strain) within 15 % of the reference's, on 1 and 2
-# ranks; the shear stage split in two runs continues as one, bit for bit
+# ranks; the lateral walls within 1.5 % of 100 kPa after the first 0.1 % of
+# axial strain (fix bondlaw/walls' servo, as the reference's; 1.5 %: at this
+# loading rate, 1.7 times cemented_triaxial's default, the brittle 3 % sample
+# takes its post-peak drop to 1.06 % in the reference); the shear stage split in two runs continues as one, bit for bit
 # (pair granular without history, no atom sorting, neighbour lists rebuilt
 # every step: what LAMMPS itself continues exactly), and so does a restart;
 # the pictures' dumps; bad input to the fixes stops with its message.
@@ -52,6 +55,23 @@ agrees() {
 check agrees uncemented ref/triaxial_0pct.csv uncemented/triaxial.txt
 check agrees cemented ref/triaxial_3pct.csv cemented/triaxial.txt
 check agrees "cemented, 2 ranks" ref/triaxial_3pct.csv cemented_2ranks/triaxial.txt
+
+# holds FILE KIND: every row after the first 0.1 % of axial strain has sigma_x and sigma_y within 1.5 % of
+# 100 kPa (KIND csv: the reference's sigma_x_kPa, sigma_y_kPa, found by name; txt: the deck's columns 7, 8).
+holds() {
+  awk -v kind="$2" -v name="$1" '
+    kind == "csv" && FNR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    kind == "csv" { ea = $1; sx = 1e3 * $col["sigma_x_kPa"]; sy = 1e3 * $col["sigma_y_kPa"] }
+    kind == "txt" { if ($1 ~ /^#/) next; ea = $2; sx = $7; sy = $8 }
+    ea >= 0.001 { n++; for (k = 0; k < 2; ++k) { d = (k ? sy : sx) / 1e5 - 1; if (d < 0) d = -d; if (d > worst) worst = d } }
+    END { printf "%s: lateral stresses within %.2f %% of 100 kPa over %d rows (allowed 1.5 %%)\n", name, 100 * worst, n
+          exit n < 20 || worst >= 0.015 }' FS="$([ "$2" = csv ] && echo , || echo ' ')" "$1"
+}
+check holds ref/triaxial_0pct.csv csv
+check holds ref/triaxial_3pct.csv csv
+check holds uncemented/triaxial.txt txt
+check holds cemented/triaxial.txt txt
+check holds cemented_2ranks/triaxial.txt txt
 
 # ordered: the cemented peak above the uncemented one, in LAMMPS as in the reference.
 ordered() {
