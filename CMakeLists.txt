@@ -115,6 +115,20 @@ endif()
 if(TARGET bondlaw_python_core AND TARGET cemented_triaxial AND TARGET bonded_pair)
   install(TARGETS cemented_triaxial bonded_pair RUNTIME DESTINATION ${BONDLAW_PYTHON_INSTALL_DIR}/bondlaw/programs)
 endif()
+# The demo's numbers: the docs' (README.md, docs/validation.md) are those of
+# the committed runs in docs/demo (tools/demo_report.py, standard library),
+# and this build's demo run falls in their range (GCC: the demo's default
+# compiler, that of the committed runs).
+find_program(BONDLAW_PYTHON3 python3)
+if(BONDLAW_BUILD_TESTS AND BONDLAW_PYTHON3)
+  add_test(NAME demo_docs_current COMMAND ${BONDLAW_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/demo_report.py docs --check)
+  if(BONDLAW_BUILD_EXAMPLES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT BONDLAW_SANITIZE)
+    add_test(NAME demo_in_range
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/demo_in_range.sh $<TARGET_FILE:cemented_triaxial>
+                     ${BONDLAW_PYTHON3} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_demo_in_range)
+    set_tests_properties(demo_in_range PROPERTIES LABELS slow TIMEOUT 600)
+  endif()
+endif()
 # The programs' command lines and outputs as a user meets them (after every
 # subdirectory: make_sample comes with the LAMMPS integration).
 if(BONDLAW_BUILD_TESTS AND BONDLAW_BUILD_EXAMPLES)

@@ -49,6 +49,7 @@ struct Options {
   unsigned seed = 1;
   long shear_steps = 40000;
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
+  std::string profile = "no";  // yes: each test's cost (time per step, the law's share) on standard error
   double time_step_fraction = 0.2;  // of the smallest critical time step
   std::string servo = "pi";  // the walls' servo in the tests: pi (dem::servo's default) or proportional (before)
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
@@ -127,6 +128,8 @@ bool parse(int argc, char** argv, Options& o) {
       .path("--lammps-packing", o.lammps_packing,
             "also write the packed sample (50 kPa, before cementation) as DIR/packing.data and DIR/packing.in for "
             "LAMMPS (integrations/lammps/in.cemented_triaxial)")
+      .choice("--profile", o.profile, "yes: each test's cost (time per step, the law's share) on standard error",
+              {"no", "yes"})
       .integer("--profile-steps", o.profile_steps, "", "> 0: only compact for this many steps and print the cost",
                0L, 1000000000L);
   if (!p.parse(argc, argv)) return false;
@@ -213,6 +216,8 @@ std::string paper_beta_0(double content) {
 struct Curve {
   double peak_q = 0, p_at_peak = 0, initial_stiffness = 0, residual_q = 0;
   double residual_p = 0;  // the mean stress at the end: residual_q / residual_p, the critical-state ratio if reached
+  std::size_t bonds = 0;  // formed by the cementation
+  double energy_relative_residual = 0;  // the shear stage's energy imbalance over the walls' work
 };
 
 // Section 3's parameters for `content` [%] on the packed sample: beta_0 by
@@ -244,15 +249,15 @@ Curve run_content(Simulation s, const Options& o, double content,
   if (content > 0) {
     // The content cementation_for checked: the same candidate pairs.
     const double achieved = cement(s, bondlaw::CementationParameters<double>(cementation)) * 100;
-    std::printf("  bond content %.2f %%: beta_0 = %.3f (%s), %zu bonds\n", achieved, cementation.beta_0,
+    std::fprintf(stderr, "  bond content %.2f %%: beta_0 = %.3f (%s), %zu bonds\n", achieved, cementation.beta_0,
                 paper_beta_0(content).c_str(), s.bonds.size());
   } else {
-    std::printf("  uncemented\n");
+    std::fprintf(stderr, "  uncemented\n");
   }
   s.reset_profile();
   s.servo_states = {};  // the servo learns afresh, as in.cemented_triaxial's from the packing
   s.dt = o.time_step_fraction * s.critical_time_step();
-  std::printf("  time step %.17g s\n", s.dt);  // what in.cemented_triaxial takes as -var dt to compare
+  std::fprintf(stderr, "  time step %.17g s\n", s.dt);  // what in.cemented_triaxial takes as -var dt to compare
   const bool unconfined = o.test == "unconfined";
   const double lateral = unconfined ? 0.0 : confining;  // unconfined: the lateral walls push on nothing
   consolidate(s, unconfined ? unconfined_seating : confining, 60000, servo_law(o));
@@ -267,7 +272,7 @@ Curve run_content(Simulation s, const Options& o, double content,
   // (compression positive; x and y the lateral walls, z the axial ones), appended so the earlier columns keep
   // their indices.
   curve.print("axial_strain,q_kPa,volumetric_strain,broken_bond_fraction,boundary_work_J,elastic_J,sliding_J,"
-              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,residual,breakage_rate,dilation_rate,"
+              "rolling_J,twisting_J,damping_J,kinetic_J,released_J,relative_residual,breakage_rate,dilation_rate,"
               "sigma_x_kPa,sigma_y_kPa,sigma_z_kPa\n");
   double last_ea = 0, last_ev = 0, last_broken = 0;
   bool made_unbreakable = false;
@@ -301,7 +306,7 @@ Curve run_content(Simulation s, const Options& o, double content,
     if (!made_unbreakable && 100 * s.axial_strain_now >= o.unbreakable_from) {  // Fig. 22's experiment
       s.make_bonds_unbreakable();
       made_unbreakable = true;
-      std::printf("    every bond unbreakable from %.2f %% strain\n", 100 * s.axial_strain_now);
+      std::fprintf(stderr, "    every bond unbreakable from %.2f %% strain\n", 100 * s.axial_strain_now);
     }
     const bool row = i % 200 == 0 || i == o.shear_steps;
     s.step(row);  // row: the energies held are measured too
@@ -341,7 +346,7 @@ Curve run_content(Simulation s, const Options& o, double content,
     }
     if (i > 0 && i % progress_every == 0) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("    strain %.1f %%, %.0f steps/s, %.0f s left\n", 100 * s.axial_strain_now, double(i) / elapsed,
+      std::fprintf(stderr, "    strain %.1f %%, %.0f steps/s, %.0f s left\n", 100 * s.axial_strain_now, double(i) / elapsed,
                   elapsed * double(o.shear_steps - i) / double(i));
     }
   }
@@ -349,20 +354,24 @@ Curve run_content(Simulation s, const Options& o, double content,
   if (clusters) clusters->close();
   if (sizes) sizes->close();
   const dem::EnergyBudget e = s.energy();
-  std::printf("  energy: boundary=%.6e elastic=%.6e sliding=%.6e rolling=%.6e twisting=%.6e damping=%.6e kinetic=%.6e "
-              "released=%.6e residual=%.3e\n",
-              e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
-              e.residual());
+  c.bonds = s.bonds.size();
+  c.energy_relative_residual = e.residual();
+  std::fprintf(stderr,
+               "  energy [J]: boundary=%.6e elastic=%.6e sliding=%.6e rolling=%.6e twisting=%.6e damping=%.6e "
+               "kinetic=%.6e released=%.6e; relative_residual=%.3e (of the boundary work)\n",
+               e.boundary_work, e.elastic, e.sliding, e.rolling, e.twisting, e.damping, e.kinetic, e.released,
+               e.residual());
   cli::OutputFile breakage(o.out + "/breakage_" + tag + ".csv");
   breakage.print("mode,type,fn,fs2,fr2,ft2,axial_strain,released_J\n");
   for (const auto& b : s.breakages)
     breakage.print("%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6e\n", bondlaw::to_string(b.mode), bondlaw::to_string(b.kind),
                    b.fn, b.fs2, b.fr2, b.ft2, b.axial_strain, b.released_energy);
   breakage.close();
+  if (o.profile != "yes") return c;
   const double total = s.seconds_neighbours + s.seconds_law + s.seconds_walls_integration;
   // Side by side: the whole step per contact against the law's own scalar step on the same contacts.
   const double whole = total / double(s.contact_steps), law_alone = s.scalar_law_seconds_per_contact();
-  std::printf("  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "
+  std::fprintf(stderr, "  profile: %.1f us per step, %.2e contact-steps/s; law %.0f %%, neighbour search %.0f %%, walls and "
               "integration %.0f %%; whole step %.1f ns per contact, the law's scalar step alone %.1f ns (ratio %.2f)\n",
               1e6 * total / double(s.steps_taken()), double(s.contact_steps) / total, 100 * s.seconds_law / total,
               100 * s.seconds_neighbours / total, 100 * s.seconds_walls_integration / total, 1e9 * whole,
@@ -403,8 +412,7 @@ Simulation pack_to_void_ratio(const Options& o) {
   const double target = o.void_ratio;
   const auto trial = [&](double friction) {
     Simulation s = pack(o, friction);
-    std::printf("  packing friction %.4f: void ratio %.4f\n", friction, void_ratio_of(s));
-    std::fflush(stdout);
+    std::fprintf(stderr, "  packing friction %.4f: void ratio %.4f\n", friction, void_ratio_of(s));
     return s;
   };
   double low = 0, high = 1;
@@ -454,7 +462,7 @@ void write_lammps_packing(const Simulation& s, const Options& o) {
   in.print("variable skin equal %.17g\n", s.skin);
   dem::print_pair_granular_variables(in, s);
   in.close();
-  std::printf("LAMMPS packing written to %s/packing.data and %s/packing.in\n", o.lammps_packing.c_str(),
+  std::fprintf(stderr, "LAMMPS packing written to %s/packing.data and %s/packing.in\n", o.lammps_packing.c_str(),
               o.lammps_packing.c_str());
 }
 
@@ -462,7 +470,7 @@ int run(const Options& o) {
   cli::require_writable_directory(o.out);
   if (!o.lammps_packing.empty()) cli::require_writable_directory(o.lammps_packing);
   if (o.test == "unconfined")
-    std::printf("cemented_triaxial: %ld spheres, unconfined compression, Eb/Ep = %g, sigma_c = %g MPa, "
+    std::fprintf(stderr, "cemented_triaxial: %ld spheres, unconfined compression, Eb/Ep = %g, sigma_c = %g MPa, "
                 "sigma_t = %g MPa\n",
                 o.spheres, o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
   else {
@@ -471,7 +479,7 @@ int run(const Options& o) {
       if (!pressures.empty()) pressures += ", ";
       pressures += cli::format_number(p / 1e3);
     }
-    std::printf("cemented_triaxial: %ld spheres, confining %s kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
+    std::fprintf(stderr, "cemented_triaxial: %ld spheres, confining %s kPa, Eb/Ep = %g, sigma_c = %g MPa, sigma_t = %g MPa\n",
                 o.spheres, pressures.c_str(), o.eb_over_ep, o.sigma_c / 1e6, o.sigma_t / 1e6);
   }
   if (o.profile_steps > 0) {  // the cost of a step at this size, nothing else
@@ -486,16 +494,17 @@ int run(const Options& o) {
   }
   // Friction 0.1 while packing (the default): a medium-dense sample; --void-ratio chooses it.
   const Simulation s = o.void_ratio > 0 ? pack_to_void_ratio(o) : pack(o, o.packing_friction.value_or(0.1));
-  std::printf("packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
+  std::fprintf(stderr, "packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
   if (!o.lammps_packing.empty()) write_lammps_packing(s, o);
-  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa,final_q_over_p\n");
   // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
   cli::OutputFile summary(o.out + "/summary.csv");
   // file_tag: the test's files are DIR/<test>_<file_tag>.csv and DIR/breakage_<file_tag>.csv; final_q_over_p:
   // the stress ratio at the end of the shear stage (the sand's critical-state ratio when it has reached it).
   summary.print("test,content_percent,confining_kPa,void_ratio,spheres,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,"
-                "p_at_peak_kPa,file_tag,final_q_over_p\n");
+                "p_at_peak_kPa,file_tag,final_q_over_p,bonds,energy_relative_residual\n");
+  std::string results;  // the table on standard output, after every test (their progress: standard error)
+  char row[256];
   const double void_ratio = void_ratio_of(s);
   // Every content's cementation settled before the first test runs (an unreachable one stops here).
   std::vector<bondlaw::CementationParameters<double>::Values> cementations;
@@ -506,7 +515,7 @@ int run(const Options& o) {
   // Unconfined: one test per content (no confining stress); several pressures: the pressure in the names.
   const std::vector<double> pressures = unconfined ? std::vector<double>{0.0} : o.confining;
   for (const double confining : pressures) {
-    if (pressures.size() > 1) std::printf("confining %g kPa\n", confining / 1e3);
+    if (pressures.size() > 1) std::fprintf(stderr, "confining %g kPa\n", confining / 1e3);
     for (std::size_t k = 0; k < o.contents.size(); ++k) {
       const double content = o.contents[k];
       std::string tag = content_tag(content);
@@ -518,15 +527,20 @@ int run(const Options& o) {
       const Curve c = run_content(s, o, content, cementations[k], confining, tag);
       const double final_ratio =  // nan where nothing bears on the walls any more
           c.residual_p > 0 ? c.residual_q / c.residual_p : std::numeric_limits<double>::quiet_NaN();
-      std::printf("%.2f,%.2f,%.2f,%.2f,%.2f,%.3f\n", content, c.peak_q / 1e3, c.initial_stiffness / 1e6,
-                  c.residual_q / 1e3, c.p_at_peak / 1e3, final_ratio);
-      summary.print("%s,%s,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f\n", o.test.c_str(),
+      std::snprintf(row, sizeof row, "%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%g,%zu,%.2e\n", content, c.peak_q / 1e3,
+                    c.initial_stiffness / 1e6, c.residual_q / 1e3, c.p_at_peak / 1e3, final_ratio, confining / 1e3,
+                    c.bonds, c.energy_relative_residual);
+      results += row;
+      summary.print("%s,%s,%g,%.4f,%ld,%.2f,%.2f,%.2f,%.2f,%s,%.4f,%zu,%.3e\n", o.test.c_str(),
                     cli::format_number(content).c_str(), confining / 1e3,
                     void_ratio, o.spheres, c.peak_q / 1e3, c.initial_stiffness / 1e6, c.residual_q / 1e3,
-                    c.p_at_peak / 1e3, tag.c_str(), final_ratio);
+                    c.p_at_peak / 1e3, tag.c_str(), final_ratio, c.bonds, c.energy_relative_residual);
     }
   }
   summary.close();
+  std::printf("content_percent,peak_q_kPa,initial_stiffness_MPa,final_q_kPa,p_at_peak_kPa,final_q_over_p,"
+              "confining_kPa,bonds,energy_relative_residual\n%s",
+              results.c_str());
   return 0;
 }
 

@@ -19,12 +19,12 @@
 #endif
 
 // Runs `command`, reads its summary lines (content, peak q, initial
-// stiffness, ...) into peak and stiffness by content, passes every line to
-// `each`; returns the program's status.
+// stiffness, ...) into peak and stiffness by content, passes every line (its
+// progress on standard error too) to `each`; returns the program's status.
 template <class Each>
 int run_summary(const std::string& command, std::map<int, double>& peak, std::map<int, double>& stiffness,
                 Each&& each) {
-  FILE* pipe = popen(command.c_str(), "r");
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   REQUIRE(pipe);
   char line[1024];
   while (std::fgets(line, sizeof line, pipe)) {
@@ -48,8 +48,8 @@ TEST_CASE("uncemented < 1 % < 3 %: peak and initial stiffness; breakage statisti
     // The energy budget of the shear stage: the walls' work, accounted for to 1 %.
     double e[9];
     if (std::sscanf(line,
-                    " energy: boundary=%lf elastic=%lf sliding=%lf rolling=%lf twisting=%lf damping=%lf kinetic=%lf "
-                    "released=%lf residual=%lf",
+                    " energy [J]: boundary=%lf elastic=%lf sliding=%lf rolling=%lf twisting=%lf damping=%lf "
+                    "kinetic=%lf released=%lf; relative_residual=%lf",
                     &e[0], &e[1], &e[2], &e[3], &e[4], &e[5], &e[6], &e[7], &e[8]) == 9) {
       ++balances;
       INFO(line);
@@ -209,7 +209,7 @@ TEST_CASE("--void-ratio: the packing friction found by bisection gives e0 within
   double packed = 0;
   const std::string command = std::string(CEMENTED_TRIAXIAL_EXE) +
                               " --spheres 150 --void-ratio 1.0 --contents 0,1 --confining 50e3,200e3 "
-                              "--shear-steps 8000 --strain 0.04 --out " + out;
+                              "--shear-steps 8000 --strain 0.04 --out " + out + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe);
   char line[1024];

@@ -71,12 +71,14 @@ def _arguments(options):
     return args
 
 
-def run(name, options, total=None, progress=True, description=None, unit="line", count=None):
+def run(name, options, total=None, progress=True, description=None, unit="line", count=None, messages=None):
     """Runs example `name` with --key value options; returns its standard
-    output lines. A progress bar (tqdm, if installed) counts `count(line)`
-    of each output line (default 1) against `total`, in `unit`; it shows
-    after a second, so a run that fails at once shows none, and a failed or
-    interrupted run clears it before the error reaches the caller."""
+    output lines (the results). Its standard error (the progress) is read as
+    it comes: appended to `messages` (a list) if given, and counted by a
+    progress bar (tqdm, if installed): `count(line)` of each line (default
+    1) against `total`, in `unit`; the bar shows after a second, so a run
+    that fails at once shows none, and a failed or interrupted run clears it
+    before the error reaches the caller."""
     command = [program(name)] + _arguments(options)
     bar = None
     if progress:
@@ -85,17 +87,14 @@ def run(name, options, total=None, progress=True, description=None, unit="line",
             bar = tqdm(total=total, desc=description or name, unit=unit, leave=True, delay=1.0)
         except ImportError:
             bar = None
-    # The programs' stdout into a pipe is block-buffered: their lines would all come at the end, the bar
-    # standing still till then. stdbuf (coreutils) makes it line-buffered; it execs the program (same pid).
-    launch = ["stdbuf", "-oL"] + command if bar is not None and shutil.which("stdbuf") else command
-    lines = []
-    errors = tempfile.TemporaryFile(mode="w+")  # not a pipe: a chatty stderr cannot stall the child
-    child = subprocess.Popen(launch, stdout=subprocess.PIPE, stderr=errors, text=True, start_new_session=True)
+    notes = []
+    results = tempfile.TemporaryFile(mode="w+")  # not a pipe: only standard error is read as it comes
+    child = subprocess.Popen(command, stdout=results, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
-        for line in child.stdout:
-            lines.append(line.rstrip("\n"))
+        for line in child.stderr:  # unbuffered in the programs: each line as it is written
+            notes.append(line.rstrip("\n"))
             if bar is not None:
-                step = count(lines[-1]) if count else 1
+                step = count(notes[-1]) if count else 1
                 if step:
                     bar.update(step)
         child.wait()
@@ -112,12 +111,15 @@ def run(name, options, total=None, progress=True, description=None, unit="line",
             if child.returncode != 0:  # failed, interrupted (or not waited for): no bar left on screen
                 bar.leave = False
             bar.close()
-        child.stdout.close()
-    errors.seek(0)
-    error = errors.read()
-    errors.close()
+        child.stderr.close()
+    results.seek(0)
+    lines = results.read().splitlines()
+    results.close()
+    if messages is not None:
+        messages.extend(notes)
     if child.returncode != 0:
-        raise RuntimeError(f"{name} {' '.join(command[1:])}: exit status {child.returncode}: {error.strip()}")
+        raise RuntimeError(f"{name} {' '.join(command[1:])}: exit status {child.returncode}: "
+                           + "\n".join(notes[-5:]).strip())
     return lines
 
 
@@ -173,7 +175,7 @@ def _shear_progress(options, test):
     def count(line):
         if _STRAIN_LINE.match(line):
             done = every
-        elif line.startswith("  energy:"):
+        elif line.startswith("  energy [J]:"):
             counted["tests"] += 1
             done = counted["tests"] * steps - counted["steps"]
         else:
@@ -202,15 +204,17 @@ def triaxial(out=None, progress=True, test="triaxial", **options):
     contents=[0, 1, 3], confining=1e5 or a list [5e4, 1e5, 2e5], sigma_t=7e6,
     snapshots=[1, 5], ...). Returns {content: {"curve": {column: array},
     "breakage": {column: array}, "peak_q_kPa": float, "p_at_peak_kPa": float,
-    and with snapshots "clusters", "bond_sizes"}} and "log"; with several
+    and with snapshots "clusters", "bond_sizes"}} and "log" (its progress
+    lines, then its results table); with several
     confining stresses the keys are (content, confining [Pa]) pairs."""
     with tempfile.TemporaryDirectory() as scratch:
         directory = out or scratch
         total, count = _shear_progress(options, test) if progress else (None, None)
+        progress_lines = []
         lines = run("cemented_triaxial", {**options, "test": test, "out": directory}, total=total,
                     progress=progress, description=f"cemented_triaxial --test {test}", unit="shear step",
-                    count=count)
-        return {"log": lines, **read_triaxial(directory, test)}
+                    count=count, messages=progress_lines)
+        return {"log": progress_lines + lines, **read_triaxial(directory, test)}
 
 
 class IncompleteOutput(RuntimeError):

@@ -33,7 +33,7 @@ def test_vtk_snapshots_and_clusters():
     with tempfile.TemporaryDirectory() as out:
         log = subprocess.run([program, "--spheres", "60", "--contents", "3", "--shear-steps", "3000", "--strain",
                               "0.04", "--snapshots", "0,3", "--out", out], capture_output=True, text=True, check=True)
-        bonds_formed = int(log.stdout.split(" bonds")[0].rsplit(" ", 1)[1])
+        bonds_formed = int(log.stderr.split(" bonds")[0].rsplit(" ", 1)[1])  # the progress: standard error
         histogram = bondlaw.examples.read_csv(os.path.join(out, "clusters_3pct.csv"))
         for strain in ("0", "3"):
             spheres = read(os.path.join(out, f"triaxial_3pct_at_{strain}pct_spheres.vtp"))
