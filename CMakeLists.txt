@@ -121,6 +121,7 @@ endif()
 # compiler, that of the committed runs).
 find_program(BONDLAW_PYTHON3 python3)
 if(BONDLAW_BUILD_TESTS AND BONDLAW_PYTHON3)
+  add_test(NAME demo_ranges_current COMMAND ${BONDLAW_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/demo_report.py ranges --check)
   add_test(NAME demo_docs_current COMMAND ${BONDLAW_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/demo_report.py docs --check)
   if(BONDLAW_BUILD_EXAMPLES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT BONDLAW_SANITIZE)
     add_test(NAME demo_in_range

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -51,7 +52,7 @@ struct Options {
   long profile_steps = 0;  // > 0: only generate, compact for this many steps and print the profile
   std::string profile = "no";  // yes: each test's cost (time per step, the law's share) on standard error
   double time_step_fraction = 0.2;  // of the smallest critical time step
-  std::string servo = "pi";  // the walls' servo in the tests: pi (dem::servo's default) or proportional (before)
+  std::string servo = "pi";  // the walls' servo in the tests: pi (dem::servo's default) or proportional only
   std::string chi_c_signs = "printed";  // Eq. 10a: printed (exp(C2 m) n^C3) or negative (exp(-C2 m) n^-C3)
   std::string test = "triaxial";        // or unconfined (Fig. 17): lateral walls free, --confining unused
   std::vector<double> snapshots;        // axial strains [%] at which to write VTK files and cluster sizes
@@ -70,7 +71,7 @@ bool parse(int argc, char** argv, Options& o) {
                       "compression (or unconfined compression). Writes DIR/triaxial_<content>pct.csv\n"
                       "(unconfined_<content>pct.csv) and DIR/breakage_<content>pct.csv, each as NAME.partial until "
                       "complete, and DIR/summary.csv last;\nprints the peak deviator stress of each content. "
-                      "SIGINT/SIGTERM stop it cleanly (status 130/143).");
+                      "SIGINT/SIGTERM stop it cleanly between steps, then by that signal.");
   p.integer("--spheres", o.spheres, "", "number of spheres", 20L, 1000000L)
       .real_list("--contents", o.contents, "%", "bond contents Vb/Vs to test (0: uncemented)", cli::closed_open(0, 100))
       .real_list("--confining", o.confining, "Pa",
@@ -98,7 +99,7 @@ bool parse(int argc, char** argv, Options& o) {
             cli::open_closed(0, 1))
       .choice("--servo", o.servo,
               "the walls' servo in consolidation and shear (dem::servo): pi, proportional-integral with the "
-              "prediction of the pending wall move; proportional, the servo before (gain 0.3, for comparisons)",
+              "prediction of the pending wall move; proportional: proportional only (gain 0.3, for comparisons)",
               {"pi", "proportional"})
       .choice("--test", o.test,
               "triaxial: drained, lateral walls servoed to --confining; unconfined (Fig. 17): after cementation "
@@ -168,7 +169,7 @@ struct ServoLaw {
   bool prediction;
 };
 constexpr ServoLaw pi_servo{dem::servo_alpha, dem::servo_integral_steps, true};
-constexpr ServoLaw proportional_servo{0.3, 0, false};  // the servo before the integral action
+constexpr ServoLaw proportional_servo{0.3, 0, false};  // proportional only: no integral action, no prediction
 ServoLaw servo_law(const Options& o) { return o.servo == "pi" ? pi_servo : proportional_servo; }
 void servo(Simulation& s, int axis, double target, const ServoLaw& law) {
   dem::servo(s, axis, target, law.alpha, law.integral_steps, law.prediction);
@@ -280,7 +281,12 @@ Curve run_content(Simulation s, const Options& o, double content,
   std::vector<double> snapshots = o.snapshots;  // still to write, in increasing strain
   std::sort(snapshots.begin(), snapshots.end());
   std::unique_ptr<cli::OutputFile> clusters, sizes;
-  if (!snapshots.empty()) {
+  if (snapshots.empty()) {  // none this run: an earlier run's must not pass for this one's
+    for (const char* name : {"/clusters_", "/bond_sizes_"}) {
+      const std::string path = o.out + name + tag + ".csv";
+      if (std::filesystem::is_regular_file(std::filesystem::symlink_status(path))) std::filesystem::remove(path);
+    }
+  } else {
     clusters = std::make_unique<cli::OutputFile>(o.out + "/clusters_" + tag + ".csv");
     clusters->print("axial_strain_percent,cluster_size,clusters\n");
     sizes = std::make_unique<cli::OutputFile>(o.out + "/bond_sizes_" + tag + ".csv");  // Fig. 15c
@@ -390,9 +396,10 @@ Simulation loose_sample(const Options& o, double friction) {
 // The sample: the loose packing compacted by the walls with `friction`
 // between the spheres (lower: denser), consolidated at 50 kPa, then given
 // the tests' friction 0.5 at the same stress. The servo here is the
-// proportional one, as it was: how fast the walls close in sets the void
-// ratio (with the integral action they close faster and leave a looser
-// sample, e 0.93 against 0.77 at 2000 spheres); the samples stay as they were.
+// proportional one: how fast the walls close in sets the void ratio (with
+// the integral action they close faster and leave a looser sample, e 0.93
+// against 0.77 at 2000 spheres), and the samples keep the void ratios the
+// studies were made with.
 Simulation pack(const Options& o, double friction) {
   Simulation s = loose_sample(o, friction);
   dem::compact(s, 0.5, 400000, cli::check_interrupt);
@@ -497,6 +504,11 @@ int run(const Options& o) {
   std::fprintf(stderr, "packed at %.1f kPa: void ratio %.3f (paper: 0.82 dense, 0.91 loose)\n",
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
   if (!o.lammps_packing.empty()) write_lammps_packing(s, o);
+  // Every content's cementation settled before the first test runs (an unreachable one stops here).
+  std::vector<bondlaw::CementationParameters<double>::Values> cementations;
+  for (const double content : o.contents)
+    cementations.push_back(content > 0 ? cementation_for(s, o, content)
+                                       : bondlaw::CementationParameters<double>::Values{});
   // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
   cli::OutputFile summary(o.out + "/summary.csv");
   // file_tag: the test's files are DIR/<test>_<file_tag>.csv and DIR/breakage_<file_tag>.csv; final_q_over_p:
@@ -506,11 +518,6 @@ int run(const Options& o) {
   std::string results;  // the table on standard output, after every test (their progress: standard error)
   char row[256];
   const double void_ratio = void_ratio_of(s);
-  // Every content's cementation settled before the first test runs (an unreachable one stops here).
-  std::vector<bondlaw::CementationParameters<double>::Values> cementations;
-  for (const double content : o.contents)
-    cementations.push_back(content > 0 ? cementation_for(s, o, content)
-                                       : bondlaw::CementationParameters<double>::Values{});
   const bool unconfined = o.test == "unconfined";
   // Unconfined: one test per content (no confining stress); several pressures: the pressure in the names.
   const std::vector<double> pressures = unconfined ? std::vector<double>{0.0} : o.confining;
@@ -547,6 +554,7 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cli::stop_cleanly_on_interrupt();  // every long loop calls cli::check_interrupt()
   return cli::run_program("cemented_triaxial", [&] {
     Options o;
     return parse(argc, argv, o) ? run(o) : 0;

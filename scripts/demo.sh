@@ -4,7 +4,7 @@
 # with its plots, into demo-output/; then its results against the range of
 # the same configuration on seeds 1-8 (docs/demo/ranges.csv): each number
 # inside that range or not. The first call installs the packages and builds
-# (a few minutes); the run itself takes about half a minute. Progress goes to
+# (a few minutes); the run itself takes seconds (README). Progress goes to
 # standard error, the results table to standard output. Extra arguments go
 # to cemented_triaxial (the comparison is then only a guide).
 # Every step's failure stops the script with a nonzero status (a full disk

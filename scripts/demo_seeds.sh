@@ -22,7 +22,8 @@ run_seed() {
   "$exe" --seed "$1" --out "$dir" >"$dir/results.txt" 2>"$dir/progress.txt"
   echo "$((SECONDS - start))" >"$dir/seconds"
   [ "$1" = 1 ] || rm -f "$dir"/breakage_*.csv  # 0.1 MB a seed: seed 1's kept for the figures
-  gzip -nf "$dir"/triaxial_*.csv "$dir"/breakage_*.csv 2>/dev/null || true
+  gzip -nf "$dir"/triaxial_*.csv
+  [ "$1" != 1 ] || gzip -nf "$dir"/breakage_*.csv
   echo "seed $1: $((SECONDS - start)) s"
 }
 for seed in "${seeds[@]}"; do run_seed "$seed"; done

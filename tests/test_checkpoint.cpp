@@ -273,6 +273,14 @@ TEST_CASE_TEMPLATE("a corrupt count is refused before anything is allocated for 
     PipeBuffer short_pipe(saved.substr(0, saved.size() - 2));
     std::istream short_in(&short_pipe);
     CHECK_THROWS_AS(bondlaw::load_contacts(short_in, back), std::invalid_argument);
+    // Fewer contacts than the file holds (a binary file read through a pipe stops one byte past them).
+    for (const char* count : {"1", "0"}) {
+      largest_allocation = 0;
+      PipeBuffer long_pipe(with_count(saved, count));
+      std::istream long_in(&long_pipe);
+      CHECK_THROWS_AS(bondlaw::load_contacts(long_in, back), std::invalid_argument);
+      CHECK(largest_allocation < (std::size_t(1) << 20));
+    }
   }
 }
 

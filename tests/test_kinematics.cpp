@@ -121,7 +121,7 @@ TEST_CASE_TEMPLATE("checked_contact_kinematics: refuses non-finite input, bad ra
   CHECK(same.frame_rotation == plain.frame_rotation);
   const T nan = std::numeric_limits<T>::quiet_NaN(), inf = std::numeric_limits<T>::infinity();
   CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(V{nan, 0, 0}, v, w, R, x2, v, w, R, dt),
-                       doctest::Contains("x1 = (nan, 0.000000, 0.000000) is not finite"), std::invalid_argument);
+                       doctest::Contains("x1 = (nan, 0, 0) is not finite"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, w, R, x2, V{0, inf, 0}, w, R, dt),
                        doctest::Contains("v2 = "), std::invalid_argument);
   CHECK_THROWS_WITH_AS(bondlaw::checked_contact_kinematics(x1, v, V{nan, 0, 0}, R, x2, v, w, R, dt),

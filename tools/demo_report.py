@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The demo's numbers, from committed runs (standard library only).
 
-    tools/demo_report.py ranges [RUNS]             RUNS/ranges.csv from RUNS/seed<N>/summary.csv
+    tools/demo_report.py ranges [RUNS] [--check]   RUNS/ranges.csv from RUNS/seed<N>/summary.csv (or checked)
     tools/demo_report.py check RUN [RANGES] [--strict] [--widen=F]   a run's table against the seeds' ranges
     tools/demo_report.py docs [RUNS] [--check]     the docs' demo blocks, written (or checked)
 
@@ -19,6 +19,7 @@ where a file's block differs (ctest demo_docs_current).
 
 import csv
 import glob
+import io
 import gzip
 import os
 import sys
@@ -76,16 +77,31 @@ def ranges(runs):
     return sorted(summaries), out
 
 
-def write_ranges(runs):
+def ranges_text(runs):
     seeds, rows = ranges(runs)
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["content_percent", "quantity", "min", "max", "seeds"])
+    for content, name, low, high in rows:
+        w.writerow([content, name, repr(low), repr(high), f"{seeds[0]}-{seeds[-1]}" if len(seeds) > 1 else seeds[0]])
+    return seeds, len(rows), out.getvalue()
+
+
+def write_ranges(runs, only_check):
+    seeds, count, text = ranges_text(runs)
     path = os.path.join(runs, "ranges.csv")
-    with open(path + ".partial", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["content_percent", "quantity", "min", "max", "seeds"])
-        for content, name, low, high in rows:
-            w.writerow([content, name, repr(low), repr(high), f"{seeds[0]}-{seeds[-1]}" if len(seeds) > 1 else seeds[0]])
+    if only_check:
+        with open(path) as f:
+            if f.read() != text:
+                print(f"FAIL: {path} is not that of the seeds' summaries: run python3 tools/demo_report.py ranges")
+                return 1
+        print(f"{path} is current ({count} ranges over seeds {seeds})")
+        return 0
+    with open(path + ".partial", "w") as f:
+        f.write(text)
     os.replace(path + ".partial", path)
-    print(f"{path}: {len(rows)} ranges over seeds {seeds}")
+    print(f"{path}: {count} ranges over seeds {seeds}")
+    return 0
 
 
 def read_ranges(path):
@@ -108,19 +124,26 @@ def range_text(name, form, low, high):
     return form.format(low) + " - " + form.format(high)
 
 
+def demo_configuration(row):
+    """Whether a summary row is a test the ranges are of: the demo's sphere count and confining stress."""
+    return row["test"] == "triaxial" and row["spheres"] == "500" and float(row["confining_kPa"]) == 100
+
+
 def check(run, ranges_path, strict, widen=0.0):
     expected = read_ranges(ranges_path)
     rows = read_rows(os.path.join(run, "summary.csv"))
-    outside = []
+    outside, unmatched = [], []
     seeds = next(iter(expected.values()))[2]
     if widen:
         print(f"(each range widened by {widen:g} of its width on either side)")
     print(f"{'test':<11} {'quantity':<32} {'this run':>10}   {'seeds ' + seeds + ' (min-max)':<24} inside")
     for row in rows:
         content = float(row["content_percent"])
+        if not demo_configuration(row) or (content, QUANTITIES[0][0]) not in expected:
+            unmatched.append(f"{row['test']} {content_label(row['content_percent'])} at {row['confining_kPa']} kPa, "
+                             f"{row['spheres']} spheres")
+            continue
         for name, label, form in QUANTITIES:
-            if (content, name) not in expected:
-                continue
             low, high, _ = expected[(content, name)]
             value = float(row[name])
             ok = inside(name, value, low, high, widen)
@@ -128,12 +151,15 @@ def check(run, ranges_path, strict, widen=0.0):
                 outside.append(f"{content_label(row['content_percent'])} {label}")
             print(f"{content_label(row['content_percent']):<11} {label:<32} {form.format(value):>10}   "
                   f"{range_text(name, form, low, high):<24} {'yes' if ok else 'NO'}")
+    if unmatched:
+        print(f"no range for: {'; '.join(unmatched)} (the ranges are of the demo's tests: 500 spheres, 100 kPa, "
+              "contents 0, 1, 3 %)")
     if outside:
         print(f"OUTSIDE the range of seeds {seeds}: {', '.join(outside)} (another compiler, flags or seed "
               "changes the microscopic path: compare several seeds, docs/validation.md#the-demo)")
-    else:
+    elif not unmatched:
         print(f"every number inside the range of seeds {seeds}")
-    return 1 if outside and strict else 0
+    return 1 if (outside or unmatched) and strict else 0
 
 
 # ---- the docs' blocks ----
@@ -249,8 +275,7 @@ def main(argv):
     args = [a for a in argv[2:] if not a.startswith("--")]
     flags = [a for a in argv[2:] if a.startswith("--")]
     if argv[1] == "ranges":
-        write_ranges(args[0] if args else RUNS)
-        return 0
+        return write_ranges(args[0] if args else RUNS, "--check" in flags)
     if argv[1] == "check":
         if not args:
             sys.exit(__doc__.strip())

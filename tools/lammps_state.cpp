@@ -11,9 +11,11 @@
 //
 // Both files are read and checked field by field (state_file.h and
 // checkpoint.hpp); a bond that was never formed ("unformed") has no contact
-// to convert and is refused. Every write is checked.
+// to convert and is refused, both ways. Every write is checked, and the
+// output is written as NAME.partial and renamed once complete.
 #include "../integrations/lammps/state_file.h"
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -37,9 +39,23 @@ StateFile read_state(const std::string &name) {
   return s;
 }
 
-void written(std::ostream &out, const std::string &name) {
-  out.flush();
+// Writes `name` through write(stream): under NAME.partial, renamed once closed without error.
+template <class Write>
+void write_file(const std::string &name, std::ios::openmode mode, Write &&write) {
+  const std::string partial = name + ".partial";
+  std::ofstream out(partial, mode);
+  if (out) write(out);
+  out.close();
   if (!out) throw std::runtime_error("cannot write " + name + ": " + std::strerror(errno));
+  if (std::rename(partial.c_str(), name.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + partial + " to " + name + ": " + std::strerror(errno));
+}
+
+// Refuses a bond that was never formed: no contact to convert.
+void require_formed(const bondlaw_state::Bond &b, const std::string &file) {
+  if (!b.formed)
+    throw std::invalid_argument(file + " line " + std::to_string(b.line) + ": bond " + std::to_string(b.atom1) + "-" +
+                                std::to_string(b.atom2) + " is unformed: it has no state to convert");
 }
 
 }  // namespace
@@ -51,17 +67,16 @@ int main(int argc, char **argv) {
       const StateFile s = read_state(argv[2]);
       Contacts contacts;
       for (const auto &b : s.bonds) {
-        if (!b.formed)
-          throw std::invalid_argument(std::string(argv[2]) + " line " + std::to_string(b.line) + ": bond " +
-                                      std::to_string(b.atom1) + "-" + std::to_string(b.atom2) +
-                                      " is unformed: it has no state to convert");
+        require_formed(b, argv[2]);
         contacts.push_back(b.state, b.constants);
       }
-      std::ofstream out(argv[3], std::ios::binary);
-      bondlaw::save_contacts(out, contacts, argc == 5 ? bondlaw::CheckpointFormat::binary : bondlaw::CheckpointFormat::text);
-      written(out, argv[3]);
+      write_file(argv[3], std::ios::binary, [&](std::ostream &out) {
+        bondlaw::save_contacts(out, contacts,
+                               argc == 5 ? bondlaw::CheckpointFormat::binary : bondlaw::CheckpointFormat::text);
+      });
     } else if (mode == "from-checkpoint" && argc == 5) {
       StateFile s = read_state(argv[2]);
+      for (const auto &b : s.bonds) require_formed(b, argv[2]);
       std::ifstream in(argv[3], std::ios::binary);
       if (!in) throw std::runtime_error(std::string("cannot read ") + argv[3]);
       Contacts contacts;
@@ -69,16 +84,14 @@ int main(int argc, char **argv) {
       if (contacts.size() != s.bonds.size())
         throw std::invalid_argument(std::string(argv[3]) + ": " + std::to_string(contacts.size()) + " contacts, " +
                                     argv[2] + " has " + std::to_string(s.bonds.size()) + " bonds");
-      std::ofstream out(argv[4]);
-      bondlaw_state::write_header(out, s.header);
-      for (std::size_t i = 0; i < s.bonds.size(); ++i) {
-        s.bonds[i].state = contacts.state(i);
-        s.bonds[i].constants = contacts.bond(i);
-        s.bonds[i].formed = true;
-        bondlaw_state::write_bond(out, s.bonds[i]);
-        if (!out) break;
-      }
-      written(out, argv[4]);
+      write_file(argv[4], std::ios::out, [&](std::ostream &out) {
+        bondlaw_state::write_header(out, s.header);
+        for (std::size_t i = 0; i < s.bonds.size() && out; ++i) {
+          s.bonds[i].state = contacts.state(i);
+          s.bonds[i].constants = contacts.bond(i);
+          bondlaw_state::write_bond(out, s.bonds[i]);
+        }
+      });
     } else {
       std::cerr << "usage: lammps_state to-checkpoint STATE CHECKPOINT [binary]\n"
                    "       lammps_state from-checkpoint STATE CHECKPOINT OUT\n";

@@ -4,8 +4,9 @@
 // and renamed to NAME once closed (an interrupted run leaves nothing that
 // looks complete), an output directory is proved writable before any
 // computation, and main() goes through run_program(), which turns errors
-// into a message and a nonzero exit status and SIGINT/SIGTERM into a clean
-// stop (check_interrupt() in the long loops) with status 128 + signal.
+// into a message and a nonzero exit status. A program whose long loops call
+// check_interrupt() calls stop_cleanly_on_interrupt() first: SIGINT/SIGTERM
+// then end it between steps, with a message, by that signal.
 #pragma once
 
 #include <csignal>
@@ -37,13 +38,21 @@ struct Interrupted : std::runtime_error {
   int signal;
   explicit Interrupted(int s)
       : std::runtime_error(std::string("interrupted by ") + (s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "a signal") +
-                           ": the files of the test in progress are left as *.partial (incomplete)"),
+                           ": files not complete are left as NAME.partial"),
         signal(s) {}
 };
 
 // Throws Interrupted once a SIGINT or SIGTERM has arrived: called between time steps.
 inline void check_interrupt() {
   if (interrupt_signal != 0) throw Interrupted(interrupt_signal);
+}
+
+// SIGINT and SIGTERM recorded for check_interrupt() instead of ending the
+// program at once (only for a program whose loops call it: another would
+// not stop at all).
+inline void stop_cleanly_on_interrupt() {
+  std::signal(SIGINT, record_interrupt);
+  std::signal(SIGTERM, record_interrupt);
 }
 
 // A file written with printf-style calls under PATH.partial, renamed to PATH
@@ -62,6 +71,8 @@ class OutputFile {
     const auto status = std::filesystem::symlink_status(path_, ec);
     renamed_ = status.type() == std::filesystem::file_type::not_found ||
                status.type() == std::filesystem::file_type::regular;
+    // An earlier run's file goes now: a run stopped before close() leaves NAME.partial, never an old NAME.
+    if (renamed_) std::remove(path_.c_str());
     file_ = std::fopen(written_path().c_str(), "w");
     if (!file_) fail("cannot open for writing");
   }
@@ -131,6 +142,7 @@ inline void require_writable_directory(const std::string& dir) {
     f.close();
   } catch (const std::exception& e) {
     std::remove(probe.c_str());
+    std::remove((probe + ".partial").c_str());
     throw std::runtime_error("output directory " + dir + " cannot be written (" + e.what() + ")");
   }
   std::remove(probe.c_str());
@@ -141,8 +153,6 @@ inline void require_writable_directory(const std::string& dir) {
 // and checked before a successful exit.
 template <class Body>
 int run_program(const char* program, Body&& body) {
-  std::signal(SIGINT, record_interrupt);
-  std::signal(SIGTERM, record_interrupt);
   try {
     const int status = body();
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
@@ -150,9 +160,11 @@ int run_program(const char* program, Body&& body) {
       return 1;
     }
     return status;
-  } catch (const Interrupted& e) {
+  } catch (const Interrupted& e) {  // the outputs closed as they stood: now end by the signal, as the caller asked
     std::fflush(stdout);
     std::fprintf(stderr, "%s: %s\n", program, e.what());
+    std::signal(e.signal, SIG_DFL);
+    std::raise(e.signal);
     return 128 + e.signal;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s: %s\n(%s --help lists the options)\n", program, e.what(), program);

@@ -266,7 +266,7 @@ ContactArrays<T, F> read_binary_columns(std::istream& in, std::size_t n) {
   std::istringstream piped_in;
   if (!present) {
     char piece[1 << 16];
-    while (piped.size() <= needed && in.read(piece, sizeof piece), in.gcount() > 0)
+    while (piped.size() <= needed && (in.read(piece, sizeof piece), in.gcount() > 0))
       piped.append(piece, std::size_t(in.gcount()));
     present = piped.size();
     piped_in.str(std::move(piped));

@@ -221,10 +221,10 @@ void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<
 template <class T>
 std::size_t first_invalid_kinematics(const KinematicsView<T>& k, std::size_t first, std::size_t last) noexcept {
   const auto finite = [&](std::size_t c) {
-    const T sum = k.normal[0][c] + k.normal[1][c] + k.normal[2][c] + k.overlap[c] + k.contact_velocity[0][c] +
-                  k.contact_velocity[1][c] + k.contact_velocity[2][c] + k.frame_rotation[0][c] +
-                  k.frame_rotation[1][c] + k.frame_rotation[2][c];
-    return sum - sum == T(0);  // false for inf and NaN
+    const auto ok = [](T v) { return v - v == T(0); };  // false for inf and NaN; no branch: it vectorizes
+    return ok(k.normal[0][c]) & ok(k.normal[1][c]) & ok(k.normal[2][c]) & ok(k.overlap[c]) &
+           ok(k.contact_velocity[0][c]) & ok(k.contact_velocity[1][c]) & ok(k.contact_velocity[2][c]) &
+           ok(k.frame_rotation[0][c]) & ok(k.frame_rotation[1][c]) & ok(k.frame_rotation[2][c]);
   };
   constexpr std::size_t block = 256;
   for (std::size_t start = first; start < last; start += block) {  // a vectorized test per block, then the search
@@ -250,8 +250,7 @@ template <class T, class Index, class Wrap = NoWrap>
 void build_kinematics(KinematicsArrays<T>& out, const SphereArrays<T>& spheres, StridedScalars<const Index> sphere1,
                       StridedScalars<const Index> sphere2, std::size_t count, T dt, Wrap&& wrap = Wrap{}) {
   if (!(dt > T(0)) || !std::isfinite(dt))
-    throw std::invalid_argument("build_kinematics: dt = " + std::to_string(double(dt)) +
-                                " s is out of range (0, inf)");
+    throw std::invalid_argument("build_kinematics: dt = " + detail::shortest_text(dt) + " s is out of range (0, inf)");
   if (out.size() != count) out.resize(count);
   out.dt = dt;
   build_kinematics_range(out.columns(), spheres, sphere1, sphere2, 0, count, dt, std::forward<Wrap>(wrap));

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "config.hpp"
+#include "parameters.hpp"
 #include "vec3.hpp"
 
 namespace bondlaw {
@@ -95,11 +96,11 @@ namespace detail {
 }
 inline std::string vector_text(double x, double y, double z) {
   std::string text = "(";
-  text += std::to_string(x);
+  text += shortest_text(x);
   text += ", ";
-  text += std::to_string(y);
+  text += shortest_text(y);
   text += ", ";
-  text += std::to_string(z);
+  text += shortest_text(z);
   text += ")";
   return text;
 }
@@ -133,7 +134,7 @@ ContactKinematics<T> checked_contact_kinematics(const Vec3<T>& x1, const Vec3<T>
     if (!(std::isfinite(value) && value > T(0))) {
       std::string what = name;
       what += " = ";
-      what += std::to_string(double(value));
+      what += detail::shortest_text(value);
       what += " is out of range (0, inf)";
       detail::invalid_spheres(what);
     }

@@ -22,7 +22,7 @@ namespace bondlaw {
 // and remains constant when S reverses": S is the magnitude of the
 // displacement accumulated since breakage, and Rc follows the largest S
 // reached (default). path_length: S is the distance slid, which keeps
-// growing when the sliding reverses (the reading before 2026-12-15).
+// growing when the sliding reverses (an alternative reading, kept as an option).
 enum class SlipMeasure : std::uint8_t { largest_displacement, path_length };
 
 // What a serial bond crushed at breakage (fn > crushed_fn) leaves to the
@@ -38,7 +38,7 @@ enum class CrushedNormal : std::uint8_t { zero_offset, continuous };
 // theta, so they scale with the stiffness and the springs lose energy (worn
 // away, counted as the roller's and twister's dissipation); kept: the moments
 // stay, and the energy 0.5 M^2/K of the softer springs grows: elastic energy
-// created from nothing (the reading before 2026-12-15).
+// created from nothing (an alternative reading, kept as an option).
 enum class ShrinkingMoments : std::uint8_t { scale_with_stiffness, kept };
 
 template <class T>

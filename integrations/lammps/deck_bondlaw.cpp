@@ -94,6 +94,7 @@ std::string DeckSubstitution::operator()(const std::string &text) {
 FixBondlawRecord::FixBondlawRecord(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), substitute_(lmp) {
   if (narg < 6) fail_all(error, name() + ": expected N FILE LINE [title TITLE] [continue yes|no]");
   nevery = int(integer(error, name(), "N", arg[3], 1, 1000000000));
+  time_depend = 1;  // its rows are kept in step order: LAMMPS then refuses a reset_timestep while it is defined
   file_ = arg[4];
   line_ = arg[5];
   bool continued = false;

@@ -31,8 +31,9 @@ namespace {
 constexpr const char *walls_name = "fix bondlaw/walls";
 constexpr const char *axis_names = "xyz";
 
-// What goes into restart files: 6 positions, 3 velocities, 3 controls, 3 targets, the servo's 3 u and 3 p'.
-constexpr int restart_values = 21;
+// What goes into restart files: their count (the layout's mark: a file of another layout is refused,
+// never read past its end), 6 positions, 3 velocities, 3 controls, 3 targets, the servo's 3 u and 3 p'.
+constexpr int restart_values = 22;
 
 }  // namespace
 
@@ -59,9 +60,9 @@ FixBondlawWalls::FixBondlawWalls(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         fail_all(error, std::string(walls_name) + ": gain = " + arg[i + 1] + " is invalid; valid range: (0, 1]");
     } else if (key == "integral") {
       integral_ = number(error, walls_name, key, arg[i + 1]);
-      if (!(integral_ >= 0 && integral_ < 1e300))
+      if (!(integral_ == 0 || (integral_ >= 1 && integral_ < 1e300)))
         fail_all(error, std::string(walls_name) + ": integral = " + arg[i + 1] +
-                            " is invalid; valid range: [0, inf) steps (0: proportional only)");
+                            " is invalid; valid range: 0 (proportional only) or [1, inf) steps");
     } else {
       fail_all(error, std::string(walls_name) + ": unknown keyword '" + key +
                           "'; expected xlo xhi ylo yhi zlo zhi (all six), youngs, gain, integral");
@@ -217,7 +218,9 @@ int FixBondlawWalls::modify_param(int narg, char **arg) {
 
 void FixBondlawWalls::write_restart(FILE *fp) {
   if (comm->me != 0) return;
-  double values[restart_values];
+  double all[restart_values];
+  all[0] = restart_values;
+  double *values = all + 1;
   for (std::size_t a = 0; a < 3; ++a) {
     values[2 * a] = low_[a];
     values[2 * a + 1] = high_[a];
@@ -227,14 +230,40 @@ void FixBondlawWalls::write_restart(FILE *fp) {
     values[15 + a] = learnt_[a];
     values[18 + a] = proportional_[a];
   }
-  const int size = int(sizeof values);
-  if (std::fwrite(&size, sizeof size, 1, fp) != 1 || std::fwrite(values, sizeof values, 1, fp) != 1)
+  const int size = int(sizeof all);
+  if (std::fwrite(&size, sizeof size, 1, fp) != 1 || std::fwrite(all, sizeof all, 1, fp) != 1)
     fail_one(error, std::string(walls_name) + ": writing the restart file failed: " + std::strerror(errno));
 }
 
+// The values as write_restart wrote them, each checked as the deck's (a restart or state file may be
+// of another layout, or edited). Collective: every rank reads the same values.
 void FixBondlawWalls::restart(char *buf) {
-  double values[restart_values];
-  std::memcpy(values, buf, sizeof values);
+  double count = 0;
+  std::memcpy(&count, buf, sizeof count);  // the first value first: an older file holds fewer
+  if (count != double(restart_values))
+    fail_all(error, std::string(walls_name) + ": the restart values are of another layout (" +
+                        (std::isfinite(count) && count > 0 && count < 1e6 ? shortest(count) + " values" : "no count") +
+                        ", this build keeps " + std::to_string(restart_values) + ")");
+  double all[restart_values];
+  std::memcpy(all, buf, sizeof all);
+  const double *values = all + 1;
+  const auto refuse = [&](const std::string &what, double v, const char *range) {
+    fail_all(error, std::string(walls_name) + ": restart value " + what + " = " + shortest(v) +
+                        " is out of range; valid range: " + range);
+  };
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::string axis(1, axis_names[a]);
+    for (const auto &[what, v] : {std::pair{axis + "lo", values[2 * a]}, std::pair{axis + "hi", values[2 * a + 1]},
+                                  std::pair{axis + " speed", values[6 + a]}, std::pair{axis + " target", values[12 + a]},
+                                  std::pair{axis + " servo u", values[15 + a]},
+                                  std::pair{axis + " servo p'", values[18 + a]}})
+      if (!std::isfinite(v)) refuse(what, v, "finite");
+    if (!(values[2 * a] < values[2 * a + 1]))
+      refuse(axis + "hi", values[2 * a + 1], ("above " + axis + "lo = " + shortest(values[2 * a])).c_str());
+    const double control = values[9 + a];
+    if (!(control == 0 || control == 1 || control == 2)) refuse(axis + " control", control, "0 (hold), 1 (stress), 2 (speed)");
+    if (control == 1 && values[12 + a] < 0) refuse(axis + " target", values[12 + a], "[0, inf) Pa");
+  }
   for (std::size_t a = 0; a < 3; ++a) {
     low_[a] = values[2 * a];
     high_[a] = values[2 * a + 1];

@@ -215,7 +215,7 @@ void ReadStateBondlaw::command(int narg, char **arg) {
     reader = std::make_unique<bondlaw_state::Reader>(in, file);
     try {
       header = reader->read_header();
-    } catch (const std::invalid_argument &e) {
+    } catch (const std::exception &e) {  // a malformed file's named error (or any other): a LAMMPS error
       fail_one(error, where + ": " + e.what());
     }
     std::ostringstream text;
@@ -278,6 +278,14 @@ void ReadStateBondlaw::command(int narg, char **arg) {
   };
   std::size_t read = 0, formed = 0;
   std::vector<bondlaw_state::Bond> chunk;
+  if (header.bonds == 0 && comm->me == 0) {  // no bond lines: still nothing may follow the header
+    try {
+      bondlaw_state::Bond b;
+      reader->next(b);
+    } catch (const std::exception &e) {
+      fail_one(error, where + ": " + e.what());
+    }
+  }
   while (read < header.bonds) {
     long long n = 0;
     if (comm->me == 0) {
@@ -286,7 +294,7 @@ void ReadStateBondlaw::command(int narg, char **arg) {
         bondlaw_state::Bond b;
         while (chunk.size() < chunk_bonds && read + chunk.size() < header.bonds && reader->next(b)) chunk.push_back(b);
         if (read + chunk.size() == header.bonds) reader->next(b);  // nothing may follow the last
-      } catch (const std::invalid_argument &e) {
+      } catch (const std::exception &e) {
         fail_one(error, where + ": " + e.what());
       }
       n = (long long)chunk.size();

@@ -122,7 +122,8 @@ class Reader {
       if (w.empty() || w[0][0] == '#') continue;
       const std::string_view key = w[0];
       if (key == "layout") {
-        h.layout = line.substr(line.find("layout") + 7);
+        const std::size_t tag = line.find("layout") + 6;  // the rest of the line (the tag holds spaces)
+        h.layout = tag < line.size() ? line.substr(tag + 1) : std::string();
         if (h.layout != layout())
           fail("the layout differs from this build's (another number type, feature set or version)\n  file:  " +
                h.layout + "\n  build: " + layout());

@@ -38,7 +38,7 @@ def test_the_output_of_an_interrupted_run_is_refused(tmp_path):
         time.sleep(0.1)
     child.send_signal(signal.SIGTERM)
     _, error = child.communicate(timeout=60)
-    assert child.returncode == 128 + signal.SIGTERM
+    assert child.returncode == -signal.SIGTERM  # ended by the signal, after closing its outputs
     assert "interrupted by SIGTERM" in error
     with pytest.raises(bondlaw.examples.IncompleteOutput, match="triaxial_0pct.csv.partial"):
         bondlaw.examples.read_triaxial(str(out))

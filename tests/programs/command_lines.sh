@@ -94,8 +94,16 @@ cmp -s near_contents/triaxial_1pct.csv near_contents/triaxial_1.04pct.csv && fai
 expect 2 "--contents: 1 % is given twice" -- "$triaxial" --contents 1,1
 expect 1 "--contents 0.04: bondlaw: bond content 0.0004 cannot be reached" -- \
   "$triaxial" --spheres 20 --contents 0,0.04 --shear-steps 2000 --out unreachable
-[ -e unreachable/triaxial_0pct.csv ] || [ -e unreachable/triaxial_0pct.csv.partial ] &&
-  fail "--contents 0,0.04: the uncemented test ran before the unreachable content was refused"
+[ -n "$(ls -A unreachable)" ] && fail "--contents 0,0.04: files written before the content was refused: $(ls unreachable)"
+
+# A program that does not poll for interrupts ends at once on SIGTERM (the default action).
+"$bonded_pair" --steps 100000000 --csv /dev/null >/dev/null 2>&1 &
+pid=$!
+sleep 0.5
+kill -s TERM $pid
+wait $pid
+code=$?
+[ "$code" = 143 ] || fail "bonded_pair on SIGTERM: status $code, expected 143 (killed by the signal)"
 
 # Bonds so stiff that their breaking opening is below what the coordinates resolve: a warning with both numbers.
 expect 0 "warning: the smallest bond breaking opening \(Rnt/Kn,b\) [0-9.e-]+ m is within 1000 ulps of what the double \
@@ -117,7 +125,7 @@ for signal in TERM INT; do
   code=$?
   want=$([ $signal = TERM ] && echo 143 || echo 130)
   [ "$code" = "$want" ] || fail "SIG$signal: status $code, expected $want"
-  grep -q "cemented_triaxial: interrupted by SIG$signal: the files of the test in progress are left as \*.partial" \
+  grep -q "cemented_triaxial: interrupted by SIG$signal: files not complete are left as NAME.partial" \
     "$dir.log" || fail "SIG$signal: no message: $(tail -1 "$dir.log")"
   [ -e "$dir/triaxial_0pct.csv.partial" ] && [ ! -e "$dir/triaxial_0pct.csv" ] && [ ! -e "$dir/summary.csv" ] ||
     fail "SIG$signal: files that look complete: $(ls "$dir")"

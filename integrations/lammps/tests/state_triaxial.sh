@@ -64,6 +64,21 @@ for pair in "1 1" "1 2" "2 1"; do
   check early_events restart_$1_$2 data_$1_$2 4600
   cmp -s restart_$1_$2/triaxial.txt data_$1_$2/triaxial.txt && echo "data_$1_$2: triaxial.txt the same bytes"
 done
+# A state file whose walls' values are edited (fix bondlaw/walls' restart values: their count, then xlo
+# xhi ... ): refused naming the value, as the deck's fix_modify refuses it.
+edited() {  # NAME FIELD VALUE PATTERN
+  rm -rf "$1" && cp -r first_1 "$1" || return 1
+  awk -v f="$2" -v v="$3" '$1 == "fix" && $3 == "bondlaw/walls" { $f = v } { print }' first_1/data.4000.state \
+    >"$1/data.4000.state"
+  if lmp "$1" 1 "$deck" "${run[@]}" -var continue_from 4000 -var continue_with data; then
+    echo "FAIL: $1: the edited state file was read"
+    return 1
+  fi
+  expect_error "$1" "$4"
+}
+check edited walls_control 15 7 "restart value x control = 7 is out of range; valid range: 0 \(hold\), 1 \(stress\)"
+check edited walls_inverted 6 1 "restart value xhi = .* is out of range; valid range: above xlo = 1"
+check edited walls_count 5 21 "restart values are of another layout \(21 values, this build keeps 22\)"
 check cmp data_1_1/triaxial.txt restart_1_1/triaxial.txt
 check cmp data_1_1/events.txt restart_1_1/events.txt
 check cmp data_1_1/triaxial.txt one_run/triaxial.txt

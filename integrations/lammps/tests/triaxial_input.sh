@@ -40,6 +40,9 @@ check refused strain_nan "variable strain expects a number, got 'nan'; $range" -
 check refused strain_5x "variable strain expects a number, got '5x'; $range" -var strain 5x
 check refused unconsolidated_maybe "variable unconsolidated = 'maybe' is not one of \{stop, continue\}" \
   -var unconsolidated maybe
+check refused continue_with_Data "variable continue_with = 'Data' is not one of \{restart, data\}" \
+  -var continue_with Data
+check refused history_off "variable history = 'off' is not one of \{yes, no\}" -var history off
 
 # off_by NAME LINE_PATTERN: the three stresses of NAME's log line, each more than 1 % off 1e6 Pa.
 off_by() {
