@@ -2,6 +2,7 @@
 the same numbers as the scalar step, contact by contact, bit for bit; the
 columns the caller holds are the ones stepped (no copies)."""
 
+import os
 import re
 import subprocess
 import sys
@@ -176,23 +177,21 @@ def test_breakage_events_as_a_structured_array():
 # them to the system, so a pass over freed ones is a segfault). In a child
 # interpreter, so that a crash is a failed test and a fresh allocator.
 DROPPED_DURING_THE_CALL = r"""
-import gc, threading, time
+import gc, sys, threading, time
 import numpy as np
 import bondlaw
 
-R, n = 1e-4, 1_000_000
+sys.path.insert(0, sys.argv[1])  # this file's folder: its bonded_batch
+from test_law import R, bonded_batch
+
+n = 1_000_000
 law = bondlaw.ContactLaw()
 
 
 def batch():
-    contacts = bondlaw.Contacts(n)
-    bond = law.make_bond(R, R, 0.29 * 2 * R, 0.0)
-    contacts.set(slice(None), law.form_bond(bondlaw.State(), bond, 0.0), bond)
-    k = bondlaw.KinematicsColumns(n, dt=1e-8)
-    k.normal[2] = 1
-    k.radius1[:] = k.radius2[:] = R
+    contacts, k, loads = bonded_batch(law, n)
     k.overlap[1::100] = -1e-6  # every 100th contact pulled apart: its bond breaks
-    return contacts, k, bondlaw.LoadColumns(n), bond
+    return contacts, k, loads, law.make_bond(R, R, 0.29 * 2 * R, 0.0)
 
 
 def attempt(delay):
@@ -239,8 +238,8 @@ print(f"dropped {1e3 * (t['drop'] - t['start']):.1f} ms into a {1e3 * (t['end'] 
 
 
 def test_step_batch_holds_its_columns_while_another_thread_drops_them():
-    child = subprocess.run([sys.executable, "-c", DROPPED_DURING_THE_CALL], capture_output=True, text=True,
-                           timeout=300)
+    child = subprocess.run([sys.executable, "-c", DROPPED_DURING_THE_CALL, os.path.dirname(os.path.abspath(__file__))],
+                           capture_output=True, text=True, timeout=300)
     print(child.stdout, child.stderr)
     assert child.returncode == 0, f"the interpreter died (exit status {child.returncode}): {child.stderr[-2000:]}"
     assert "events as expected" in child.stdout

@@ -109,3 +109,9 @@ triaxial_packing() {
   "$1" --spheres 300 --contents 0 --axial-strain 0.1 --shear-steps 10 --lammps-packing "$2" --out "$2.reference" \
     >"$2.log" 2>&1 || { cat "$2.log"; echo "FAIL: cemented_triaxial --lammps-packing $2"; return 1; }
 }
+
+# in.cemented_triaxial's settings under which LAMMPS continues exactly (pair
+# granular without history, no sorting, neighbour lists every step), on the
+# 3 % sample of triaxial_packing's directory, 2 % in 4000 steps.
+triaxial_exact=(-var dir packing -var content 3 -var strain 2 -var shear_steps 4000 -var history no -var sort no
+                -var every 1 -var check no)

@@ -19,8 +19,7 @@ source "$(dirname "$0")/common.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 triaxial_packing "$reference" packing || exit 1
 
-run=(-var dir packing -var content 3 -var strain 2 -var shear_steps 4000 -var history no -var sort no -var every 1
-     -var check no)
+run=("${triaxial_exact[@]}")
 with_runs "$deck" first.in 'run $(v_shear_end-2000) upto
 write_restart ${out}/restart.$(step)
 write_data ${out}/data.$(step)

@@ -23,8 +23,7 @@ source "$(dirname "$0")/common.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 triaxial_packing "$reference" packing || exit 1
 
-run=(-var dir packing -var content 3 -var strain 2 -var shear_steps 4000 -var history no -var sort no -var every 1
-     -var check no -var restart_every 1000 -var dump_every 1000)
+run=("${triaxial_exact[@]}" -var restart_every 1000 -var dump_every 1000)
 with_runs "$deck" killed.in 'run $(v_shear_end-1300) upto
 shell "kill -9 $PPID"' || exit 1
 
