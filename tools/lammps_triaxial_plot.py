@@ -22,9 +22,9 @@ def reference_curve(path):
 
 
 def lammps_curve(path):
-    """The same from the deck's triaxial.txt (step axial_strain q_Pa p_Pa volumetric_strain broken_bond_fraction)."""
+    """The same from the deck's triaxial.txt (step axial_strain q_kPa p_kPa volumetric_strain broken_bond_fraction ...)."""
     data = np.loadtxt(path, comments="#", ndmin=2)
-    return data[:, 1], data[:, 2] / 1e3, data[:, 4], data[:, 5]
+    return data[:, 1], data[:, 2], data[:, 4], data[:, 5]
 
 
 def main(argv):

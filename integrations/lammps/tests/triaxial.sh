@@ -30,11 +30,11 @@ check lmp cemented 1 "$deck" "${shear[@]}" -var content 3 -var dt "$dt_cemented"
 check lmp cemented_2ranks 2 "$deck" "${shear[@]}" -var content 3 -var dt "$dt_cemented"
 
 # peak_and_stiffness FILE KIND: "peak stiffness" [Pa]: the largest q and the secant q/ea at ea = 0.2 %,
-# interpolated between rows (KIND csv: cemented_triaxial's q in kPa; txt: the deck's step ea q ...).
+# interpolated between rows (KIND csv: cemented_triaxial's; txt: the deck's step ea q ...; q in kPa in both).
 peak_and_stiffness() {
   awk -v kind="$2" '
     kind == "csv" { if (FNR == 1) next; split($0, c, ","); ea = c[1]; q = 1e3 * c[2] }
-    kind == "txt" { if ($1 ~ /^#/) next; ea = $2; q = $3 }
+    kind == "txt" { if ($1 ~ /^#/) next; ea = $2; q = 1e3 * $3 }
     { if (q > peak) peak = q
       if (k == "" && ea >= 0.002 && last_ea != "") k = (last_q + (q - last_q) * (0.002 - last_ea) / (ea - last_ea)) / 0.002
       last_ea = ea; last_q = q }
@@ -62,7 +62,7 @@ holds() {
   awk -v kind="$2" -v name="$1" '
     kind == "csv" && FNR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
     kind == "csv" { ea = $1; sx = 1e3 * $col["sigma_x_kPa"]; sy = 1e3 * $col["sigma_y_kPa"] }
-    kind == "txt" { if ($1 ~ /^#/) next; ea = $2; sx = $7; sy = $8 }
+    kind == "txt" { if ($1 ~ /^#/) next; ea = $2; sx = 1e3 * $7; sy = 1e3 * $8 }
     ea >= 0.001 { n++; for (k = 0; k < 2; ++k) { d = (k ? sy : sx) / 1e5 - 1; if (d < 0) d = -d; if (d > worst) worst = d } }
     END { printf "%s: lateral stresses within %.2f %% of 100 kPa over %d rows (allowed 1.5 %%)\n", name, 100 * worst, n
           exit n < 20 || worst >= 0.015 }' FS="$([ "$2" = csv ] && echo , || echo ' ')" "$1"
