@@ -221,10 +221,12 @@ void build_kinematics_range(const KinematicsColumns<T>& out, const SphereArrays<
 template <class T>
 std::size_t first_invalid_kinematics(const KinematicsView<T>& k, std::size_t first, std::size_t last) noexcept {
   const auto finite = [&](std::size_t c) {
-    const auto ok = [](T v) { return v - v == T(0); };  // false for inf and NaN; no branch: it vectorizes
-    return ok(k.normal[0][c]) & ok(k.normal[1][c]) & ok(k.normal[2][c]) & ok(k.overlap[c]) &
-           ok(k.contact_velocity[0][c]) & ok(k.contact_velocity[1][c]) & ok(k.contact_velocity[2][c]) &
-           ok(k.frame_rotation[0][c]) & ok(k.frame_rotation[1][c]) & ok(k.frame_rotation[2][c]);
+    // v - v is 0 for a finite v, NaN for inf and NaN; their sum is 0 only when every one is (no overflow, no branch)
+    const auto zero = [](T v) { return v - v; };
+    return zero(k.normal[0][c]) + zero(k.normal[1][c]) + zero(k.normal[2][c]) + zero(k.overlap[c]) +
+               zero(k.contact_velocity[0][c]) + zero(k.contact_velocity[1][c]) + zero(k.contact_velocity[2][c]) +
+               zero(k.frame_rotation[0][c]) + zero(k.frame_rotation[1][c]) + zero(k.frame_rotation[2][c]) ==
+           T(0);
   };
   constexpr std::size_t block = 256;
   for (std::size_t start = first; start < last; start += block) {  // a vectorized test per block, then the search
