@@ -594,8 +594,8 @@ class Simulation {
 // is the error that move will leave: without it p rings (a period of 6
 // steps at alpha 0.8, unstable at 1). u is not learnt on a clamped step (no
 // wind-up) and starts from 0 at a new target or when the axis was not
-// servoed at the previous step. integral_steps 0 and prediction false: the
-// proportional servo before the integral action.
+// servoed at the previous step. integral_steps 0 and prediction false:
+// proportional only.
 constexpr double servo_alpha = 1.0, servo_integral_steps = 20;  // the best of 0.3-1 and 10-200 (docs/validation.md)
 inline void servo(Simulation& s, int axis, double target, double alpha = servo_alpha,
                   double integral_steps = servo_integral_steps, bool prediction = true) {
