@@ -127,7 +127,8 @@ if(BONDLAW_BUILD_TESTS AND BONDLAW_PYTHON3)
     add_test(NAME demo_in_range
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/demo_in_range.sh $<TARGET_FILE:cemented_triaxial>
                      ${BONDLAW_PYTHON3} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_demo_in_range)
-    set_tests_properties(demo_in_range PROPERTIES LABELS slow TIMEOUT 600)
+    # One thread (the results do not depend on it): beside ctest's other tests, two would oversubscribe the cores.
+    set_tests_properties(demo_in_range PROPERTIES LABELS slow TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
   endif()
 endif()
 # The programs' command lines and outputs as a user meets them (after every
@@ -141,4 +142,5 @@ if(BONDLAW_BUILD_TESTS AND BONDLAW_BUILD_EXAMPLES)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/command_lines.sh $<TARGET_FILE:bonded_pair>
                    $<TARGET_FILE:cemented_triaxial> $<TARGET_FILE:bond_properties> ${bondlaw_make_sample}
                    ${PROJECT_BINARY_DIR}/test_command_lines)
+  set_tests_properties(program_command_lines PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
