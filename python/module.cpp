@@ -413,9 +413,7 @@ using Held = std::vector<py::object>;
 // before the step reads it (one pass over the column; the GIL held).
 template <class V>
 void check_bytes(const std::uint8_t* p, std::size_t count, const std::string& where) {
-  static_assert(std::is_same_v<V, bool> || std::is_same_v<V, BondKind>,
-                "a new enumeration column: give its valid bytes here");
-  constexpr std::uint8_t limit = std::is_same_v<V, bool> ? 1 : std::uint8_t(BondKind::serial);
+  constexpr auto limit = std::uint8_t(bondlaw::largest_byte_value<V>());
   std::uint8_t largest = 0;
   for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, p[i]);  // no early exit: it vectorizes
   if (largest <= limit) return;

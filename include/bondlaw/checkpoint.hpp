@@ -235,14 +235,12 @@ void check_byte_columns(const ContactView<T, F>& v, std::size_t n) {
                                     std::to_string(int(column[i])) + " is out of range [0, " + std::to_string(limit) +
                                     "]");
   };
-  constexpr auto limit = []<class V>(std::type_identity<V>) { return std::is_same_v<V, bool> ? 1 : 2; };
-  (void)limit;
 #define BONDLAW_CHECK_BYTES(name, type, enabled, ...) \
-  if constexpr ((enabled) && Columns<type, T>::bytes) check(#name, v.states.name, limit(std::type_identity<type>{}));
+  if constexpr ((enabled) && Columns<type, T>::bytes) check(#name, v.states.name, largest_byte_value<type>());
   BONDLAW_CONTACT_STATE_FIELDS(BONDLAW_CHECK_BYTES)
 #undef BONDLAW_CHECK_BYTES
 #define BONDLAW_CHECK_BYTES(name, type, enabled, ...) \
-  if constexpr ((enabled) && F.bonds && Columns<type, T>::bytes) check(#name, v.bonds.name, limit(std::type_identity<type>{}));
+  if constexpr ((enabled) && F.bonds && Columns<type, T>::bytes) check(#name, v.bonds.name, largest_byte_value<type>());
   BONDLAW_BOND_CONSTANT_FIELDS(BONDLAW_CHECK_BYTES)
 #undef BONDLAW_CHECK_BYTES
 }
@@ -337,8 +335,7 @@ void read_text_contact(std::string_view line, const std::string& where, ContactS
   };
   const auto read_field = [&](const char* name, auto& v) {
     using V = std::remove_cvref_t<decltype(v)>;
-    if constexpr (std::is_same_v<V, BondKind>) v = BondKind(small(name, 2));
-    else if constexpr (std::is_same_v<V, bool>) v = small(name, 1) != 0;
+    if constexpr (std::is_enum_v<V> || std::is_same_v<V, bool>) v = V(small(name, largest_byte_value<V>()));
     else detail::for_each_number<T>([&](T& x) { number(name, x); }, v);
   };
   s = {};

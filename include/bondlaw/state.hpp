@@ -26,6 +26,15 @@ namespace bondlaw {
 // (Hb = 0), a serial bond bridges a gap Hb > 0.
 enum class BondKind : std::uint8_t { none = 0, parallel = 1, serial = 2 };
 
+// The largest value a byte-wide field may hold (a kind: serial; a flag: 1):
+// what a loaded checkpoint or a host's column is checked against.
+template <class V>
+constexpr int largest_byte_value() noexcept {
+  static_assert(std::is_same_v<V, bool> || std::is_same_v<V, BondKind>,
+                "a new byte-wide field: give its largest value here");
+  return std::is_same_v<V, bool> ? 1 : int(BondKind::serial);
+}
+
 inline const char* to_string(BondKind kind) noexcept {
   switch (kind) {
     case BondKind::none: return "none";
