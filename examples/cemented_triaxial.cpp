@@ -221,18 +221,20 @@ struct Curve {
   double energy_relative_residual = 0;  // the shear stage's energy imbalance over the walls' work
 };
 
-// Section 3's parameters for `content` [%] on the packed sample: beta_0 by
-// bisection; refused (before any test runs) where the content cannot be reached.
-bondlaw::CementationParameters<double>::Values cementation_for(const Simulation& s, const Options& o, double content) {
+// Section 3's parameters for `content` [%] on the packed sample (its
+// candidate pairs and solids volume): beta_0 by bisection; refused (before
+// any test runs) where the content cannot be reached.
+bondlaw::CementationParameters<double>::Values cementation_for(const std::vector<bondlaw::CandidatePair<double>>& pairs,
+                                                               double solids_volume, const Options& o,
+                                                               double content) {
   bondlaw::CementationParameters<double>::Values c{.w = o.w, .m0 = o.m0, .defects = o.defects, .seed = o.seed};
-  const std::vector<bondlaw::CandidatePair<double>> pairs = dem::candidate_pairs(s);
   try {
-    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, pairs, dem::solids_volume(s));
+    c.beta_0 = bondlaw::bond_size_for_content(content / 100, c, pairs, solids_volume);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error("--contents " + cli::format_number(content) + ": " + e.what());
   }
   const double achieved =
-      100 * bondlaw::bond_content(bondlaw::CementationParameters<double>(c), pairs, dem::solids_volume(s));
+      100 * bondlaw::bond_content(bondlaw::CementationParameters<double>(c), pairs, solids_volume);
   if (std::abs(achieved - content) > 0.02 * content)
     throw std::runtime_error("bond content " + cli::format_number(content) + " % cannot be reached with m0 = " +
                              cli::format_number(o.m0) + " and w = " + cli::format_number(o.w) + " (" +
@@ -505,9 +507,12 @@ int run(const Options& o) {
               (s.wall_stress(0) + s.wall_stress(1) + s.wall_stress(2)) / 3e3, void_ratio_of(s));
   if (!o.lammps_packing.empty()) write_lammps_packing(s, o);
   // Every content's cementation settled before the first test runs (an unreachable one stops here).
+  const bool cemented = std::any_of(o.contents.begin(), o.contents.end(), [](double c) { return c > 0; });
+  const std::vector<bondlaw::CandidatePair<double>> pairs =  // one neighbour list for every content
+      cemented ? dem::candidate_pairs(s) : std::vector<bondlaw::CandidatePair<double>>{};
   std::vector<bondlaw::CementationParameters<double>::Values> cementations;
   for (const double content : o.contents)
-    cementations.push_back(content > 0 ? cementation_for(s, o, content)
+    cementations.push_back(content > 0 ? cementation_for(pairs, dem::solids_volume(s), o, content)
                                        : bondlaw::CementationParameters<double>::Values{});
   // The same rows with what the plots label them by (tools/triaxial_plots.gp reads it).
   cli::OutputFile summary(o.out + "/summary.csv");
