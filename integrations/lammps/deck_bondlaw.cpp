@@ -46,14 +46,6 @@ bool row_step(const std::string &line, long long &step) {
 // The next multiple of `every` from `step` on (`step` itself when it is one).
 bigint next_multiple(bigint step, int every) { return (step + every - 1) / every * every; }
 
-// `text` as a number, the whole token (inf allowed where `finite` is false).
-bool parse_number(const std::string &text, double &v, bool finite) {
-  const char *begin = text.data(), *end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  const auto [last, ec] = std::from_chars(begin, end, v);
-  return begin != end && ec == std::errc{} && last == end && !std::isnan(v) && (!finite || std::isfinite(v));
-}
-
 std::string trimmed(const std::string &s) {
   const auto first = s.find_first_not_of(" \t"), last = s.find_last_not_of(" \t");
   return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "error.h"
@@ -44,13 +45,19 @@ inline std::string shortest(double v) {
   return ec == std::errc{} ? std::string(buffer, end) : std::to_string(v);
 }
 
+// `text` as a number, the whole token, a leading '+' allowed; never NaN,
+// infinite only where `finite` is false. False where it is none.
+inline bool parse_number(std::string_view text, double &v, bool finite) {
+  const char *begin = text.data(), *end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto [last, ec] = std::from_chars(begin, end, v);
+  return begin != end && ec == std::errc{} && last == end && !std::isnan(v) && (!finite || std::isfinite(v));
+}
+
 // `text` as a finite number, the whole token; `where` names the command.
 inline double number(Error *error, const std::string &where, const std::string &what, const char *text) {
   double v = 0;
-  const char *end = text + std::strlen(text);
-  const char *first = *text == '+' ? text + 1 : text;
-  const auto [last, ec] = std::from_chars(first, end, v);
-  if (*text == '\0' || ec != std::errc{} || last != end || !std::isfinite(v))
+  if (!parse_number(text, v, true))
     fail_all(error, where + ": " + what + " expects a finite number, got '" + std::string(text) + "'");
   return v;
 }
